@@ -32,9 +32,12 @@ array([[  1., -10.]])
 
 from __future__ import annotations
 
+import gc
 import math
+import operator
 import re
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from enum import StrEnum
 from itertools import chain
@@ -94,6 +97,9 @@ class LinExpr:
         terms: dict[int, float] = {}
         constant = 0.0
         for item in items:
+            if type(item) is Var:  # the common case (Σδ, Σz): no expression built
+                terms[item.index] = terms.get(item.index, 0.0) + 1.0
+                continue
             e = LinExpr.of(item)
             constant += e.constant
             for j, a in e.terms.items():
@@ -328,6 +334,36 @@ def _check_name(what: str, name: str) -> None:
         raise ModelError(f"{what} name {name!r} must be a non-empty string without whitespace")
 
 
+def _check_names(what: str, names: Sequence[str]) -> None:
+    """:func:`_check_name` for a batch: one regex search over the joined names."""
+    try:
+        if all(names) and not _WHITESPACE.search("".join(names)):  # join: str only
+            return
+    except TypeError:
+        pass
+    for name in names:
+        _check_name(what, name)
+
+
+@contextmanager
+def bulk_assembly() -> Iterator[None]:
+    """Pause Python's cyclic garbage collector while a large model is assembled.
+
+    Assembly allocates some 10⁵ small objects (row lists, labels, records) that all stay
+    alive; the collector would traverse the growing model again and again and find nothing
+    to free (a third of the build time of the multicopter model at N_a = 8). Reference
+    counting still frees what goes out of use; the collector is restored on exit, also
+    after an error, and nested uses leave it as they found it.
+    """
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
+
+
 class Model:
     """A mixed-integer (quadratic) program with named columns and labeled rows.
 
@@ -359,6 +395,9 @@ class Model:
         self._row_upper: list[float] = []
         self._row_prov: list[str] = []
         self._row_meta: list[dict[str, Any]] = []
+        # A rule's rows may share one meta dict; each row's own "row" entry ("2 of 4") is
+        # kept here and put in when the row is read (see add_rows' ``positions``).
+        self._row_position: list[str | None] = []
         # objective
         self._obj: dict[int, float] = {}
         self._obj_constant = 0.0
@@ -430,6 +469,57 @@ class Model:
         self._col_priority.append(int(priority))
         self._cache = None
         return Var(j, name)
+
+    def add_columns(
+        self,
+        names: Sequence[str],
+        lower: Sequence[float],
+        upper: Sequence[float],
+        kind: Kind | str = Kind.CONTINUOUS,
+        descriptions: Sequence[str] | None = None,
+        group: str | None = None,
+        priority: int = 0,
+    ) -> list[Var]:
+        """Add a block of columns of one kind, group and priority; return their handles.
+
+        The batch form of :meth:`add_column` (the same checks, done once for the
+        block; nothing is added if any column fails them), for layouts of
+        thousands of columns. ``lower``, ``upper`` and ``descriptions`` have one
+        entry per name.
+        """
+        k = len(names)
+        descriptions = [""] * k if descriptions is None else list(descriptions)
+        if not len(lower) == len(upper) == len(descriptions) == k:
+            raise ModelError("add_columns: names, lower, upper and descriptions must have "
+                             "one entry per column")
+        _check_names("column", names)
+        if self._col_index.keys() & names or len(set(names)) != k:
+            seen: set[str] = set()
+            for name in names:
+                if name in self._col_index or name in seen:
+                    raise ModelError(f"duplicate column name {name!r}")
+                seen.add(name)
+        kind = Kind(kind)
+        lo = np.asarray(lower, dtype=float).reshape(k)
+        hi = np.asarray(upper, dtype=float).reshape(k)
+        if kind is Kind.BINARY:
+            lo, hi = np.maximum(lo, 0.0), np.minimum(hi, 1.0)
+        bad = np.isnan(lo) | np.isnan(hi) | (lo > hi)
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise ModelError(f"column {names[i]!r}: lower bound {lo[i]} above upper bound "
+                             f"{hi[i]}")
+        first = len(self._col_names)
+        self._col_names.extend(names)
+        self._col_index.update(zip(names, range(first, first + k), strict=True))
+        self._col_lower.extend(lo.tolist())
+        self._col_upper.extend(hi.tolist())
+        self._col_kind.extend([kind] * k)
+        self._col_desc.extend(descriptions)
+        self._col_group.extend([group] * k)
+        self._col_priority.extend([int(priority)] * k)
+        self._cache = None
+        return [Var(j, name) for j, name in enumerate(names, start=first)]
 
     def add_binary(self, name: str, description: str = "", group: str | None = None) -> Var:
         """Add a binary column (a boolean δ of the paper)."""
@@ -510,6 +600,10 @@ class Model:
         j = self._j(var)
         return self._col_lower[j], self._col_upper[j]
 
+    def kind(self, var: Var | str | int) -> Kind:
+        """A column's kind (continuous, integer or binary)."""
+        return self._col_kind[self._j(var)]
+
     def _j(self, var: Var | str | int) -> int:
         if isinstance(var, Var):
             return var.index
@@ -584,7 +678,7 @@ class Model:
     ) -> int:
         _check_name("row", label)
         if label in self._row_index:
-            raise ModelError(f"duplicate row label {label!r}")
+            raise ModelError(f"duplicate row label {label!r}: a row with that label already exists")
         n = self.num_columns
         cols = [j for j, a in terms.items() if a != 0.0]
         vals = [a for a in terms.values() if a != 0.0]
@@ -603,6 +697,7 @@ class Model:
         self._row_upper.append(hi)
         self._row_prov.append(provenance)
         self._row_meta.append(dict(meta) if meta else {})
+        self._row_position.append(None)
         self._cache = None
         return i
 
@@ -616,6 +711,7 @@ class Model:
         labels: Sequence[str],
         provenances: Sequence[str],
         metas: Sequence[dict[str, Any] | None],
+        positions: Sequence[str] | None = None,
     ) -> list[int]:
         """Add many rows ``lower[k] <= Σ vals[k]·x[cols[k]] <= upper[k]`` at once.
 
@@ -623,50 +719,61 @@ class Model:
         thousands of rows (a piecewise-linear approximation): the same checks,
         done once for the batch, and nothing is added if any row fails them.
         Zero coefficients are kept out; a column may appear once per row. The
-        meta dicts are stored as given (not copied).
+        meta dicts are stored as given (not copied), so the rows of one rule
+        may share one; ``positions`` (e.g. ``"2 of 4"``), if given, is each
+        row's own ``meta["row"]``, filled in when the row is read.
         """
         k = len(labels)
+        if positions is None:
+            positions = [None] * k
         if not (len(cols) == len(vals) == len(lower) == len(upper) == len(provenances)
-                == len(metas) == k):
+                == len(metas) == len(positions) == k):
             raise ModelError("add_rows: all arguments must have one entry per row")
-        seen = set()
-        for label in labels:
-            _check_name("row", label)
-            if label in self._row_index or label in seen:
-                raise ModelError(f"duplicate row label {label!r}")
-            seen.add(label)
+        _check_names("row", labels)
+        clash = self._row_index.keys() & labels
+        if clash or len(set(labels)) != k:
+            seen: set[str] = set()
+            for label in labels:
+                if label in self._row_index:
+                    raise ModelError(f"duplicate row label {label!r}: a row with that label "
+                                     "already exists")
+                if label in seen:
+                    raise ModelError(f"duplicate row label {label!r} in the batch")
+                seen.add(label)
         n = self.num_columns
-        clean_cols, clean_vals = [], []
-        for cs, vs in zip(cols, vals, strict=True):
-            if 0.0 in vs:
-                cs = [j for j, a in zip(cs, vs, strict=True) if a != 0.0]
-                vs = [a for a in vs if a != 0.0]
-            clean_cols.append(cs if isinstance(cs, list) else list(cs))
-            clean_vals.append(vs if isinstance(vs, list) else list(vs))
-        flat_cols = np.fromiter(chain.from_iterable(clean_cols), dtype=np.int64)
-        flat_vals = np.fromiter(chain.from_iterable(clean_vals), dtype=float)
-        if flat_cols.size and (flat_cols.min() < 0 or flat_cols.max() >= n):
+        clean_cols = [cs if type(cs) is list else list(cs) for cs in cols]
+        clean_vals = [vs if type(vs) is list else list(vs) for vs in vals]
+        # Plain-Python checks: C builtins over the flattened lists, as fast as numpy for
+        # thousands of rows and much faster for the two rows of a single rule.
+        if 0.0 in chain.from_iterable(clean_vals):  # zero coefficients stay out of their rows
+            for r, vs in enumerate(clean_vals):
+                if 0.0 in vs:
+                    clean_cols[r] = [j for j, a in zip(clean_cols[r], vs, strict=True) if a != 0.0]
+                    clean_vals[r] = [a for a in vs if a != 0.0]
+        flat_cols = list(chain.from_iterable(clean_cols))
+        if flat_cols and (min(flat_cols) < 0 or max(flat_cols) >= n):
             bad = next(lab for lab, cs in zip(labels, clean_cols, strict=True)
                        if cs and (min(cs) < 0 or max(cs) >= n))
             raise ModelError(f"row {bad!r} refers to a column that does not exist")
-        if not np.all(np.isfinite(flat_vals)):
+        if not all(map(math.isfinite, chain.from_iterable(clean_vals))):
             bad = next(lab for lab, vs in zip(labels, clean_vals, strict=True)
                        if not all(math.isfinite(a) for a in vs))
             raise ModelError(f"row {bad!r} has a non-finite coefficient")
-        lo_arr, hi_arr = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
-        if np.any(np.isnan(lo_arr) | np.isnan(hi_arr) | (lo_arr > hi_arr)):
-            k_bad = int(np.flatnonzero(np.isnan(lo_arr) | np.isnan(hi_arr) | (lo_arr > hi_arr))[0])
+        lo_list, hi_list = list(map(float, lower)), list(map(float, upper))
+        if not all(map(operator.le, lo_list, hi_list)):  # also false for a NaN side
+            k_bad = next(i for i, (lo, hi) in enumerate(zip(lo_list, hi_list, strict=True))
+                         if not lo <= hi)
             raise ModelError(f"row {labels[k_bad]!r} has bounds [{lower[k_bad]}, {upper[k_bad]}]")
         first = self.num_rows
-        for i, label in enumerate(labels, start=first):
-            self._row_index[label] = i
+        self._row_index.update(zip(labels, range(first, first + k), strict=True))
         self._row_labels.extend(labels)
         self._row_cols.extend(clean_cols)
         self._row_vals.extend(clean_vals)
-        self._row_lower.extend(lo_arr.tolist())
-        self._row_upper.extend(hi_arr.tolist())
+        self._row_lower.extend(lo_list)
+        self._row_upper.extend(hi_list)
         self._row_prov.extend(provenances)
         self._row_meta.extend(m if m is not None else {} for m in metas)
+        self._row_position.extend(positions)
         self._cache = None
         return list(range(first, first + k))
 
@@ -680,8 +787,16 @@ class Model:
             self._row_upper[i],
             dict(zip(self._row_cols[i], self._row_vals[i], strict=True)),
             self._row_prov[i],
-            self._row_meta[i],
+            self._meta(i),
         )
+
+    def _meta(self, i: int) -> dict[str, Any]:
+        meta, position = self._row_meta[i], self._row_position[i]
+        if position is None:
+            return meta
+        own = meta.copy()
+        own["row"] = position
+        return own
 
     def rows(self) -> list[Row]:
         """Every row's record, in index order."""
@@ -690,6 +805,11 @@ class Model:
     def has_row(self, label: str) -> bool:
         """Whether a row with this label exists."""
         return label in self._row_index
+
+    def existing_rows(self, labels: Iterable[str]) -> list[str]:
+        """Those of ``labels`` that are already row labels, in the order given."""
+        index = self._row_index
+        return [label for label in labels if label in index]
 
     def row_index(self, label: str) -> int:
         """Row index of a row label."""

@@ -175,12 +175,14 @@ def _check_label(label: str, argname: str = "label") -> None:
 def _check_boolean(model: Model, var: Var, argname: str) -> None:
     if not isinstance(var, Var):
         raise ModelError(f"{argname} must be a column handle (Var), not {type(var).__name__}")
-    col = model.column(var.index)
-    is_01_integer = col.kind is Kind.INTEGER and col.lower >= 0.0 and col.upper <= 1.0
-    if col.kind is not Kind.BINARY and not is_01_integer:
+    kind = model.kind(var)
+    if kind is Kind.BINARY:
+        return
+    lower, upper = model.bounds(var)
+    if kind is not Kind.INTEGER or lower < 0.0 or upper > 1.0:
         raise ModelError(
-            f"{argname} {col.name!r} must be a binary column (δ ∈ {{0, 1}}), "
-            f"it is {col.kind.value} with bounds [{col.lower}, {col.upper}]"
+            f"{argname} {model.column_name(var.index)!r} must be a binary column (δ ∈ {{0, 1}}), "
+            f"it is {kind.value} with bounds [{lower}, {upper}]"
         )
 
 
@@ -227,9 +229,9 @@ def _range_of(
 
 
 def _check_free_labels(model: Model, labels: Sequence[str], context: str) -> None:
-    for lab in labels:
-        if model.has_row(lab):
-            raise ModelError(f"{context}: row label {lab!r} already exists")
+    taken = model.existing_rows(labels)
+    if taken:
+        raise ModelError(f"{context}: row label {taken[0]!r} already exists")
 
 
 @dataclass
@@ -274,32 +276,59 @@ def _write_many(
 
     Each item is (rule, label, provenance, specs, meta); returns each item's row indices.
     """
-    cols: list[list[int]] = []
-    vals: list[list[float]] = []
-    lower: list[float] = []
-    upper: list[float] = []
-    labels: list[str] = []
-    provs: list[str] = []
-    metas: list[dict[str, Any]] = []
-    counts = []
-    for rule, label, provenance, specs, meta in items:
-        n = len(specs)
-        counts.append(n)
-        for k, spec in enumerate(specs, start=1):
-            c, v, lo, hi = _raw(spec) if isinstance(spec, _RowSpec) else spec
-            where = f"{rule}, row {k} of {n}"
-            cols.append(c)
-            vals.append(v)
-            lower.append(lo)
-            upper.append(hi)
-            labels.append(f"{label}.r{k}")
-            provs.append(f"{provenance}; {where}" if provenance else where)
-            metas.append({"rule": rule, "row": f"{k} of {n}", **meta})
-    for lab in labels:
-        if model.has_row(lab):
-            raise ModelError(f"row label {lab!r} already exists")
-    first = model.add_rows(cols, vals, lower, upper, labels=labels, provenances=provs,
-                           metas=metas)[0] if labels else model.num_rows
+    raw = [[_raw(sp) if type(sp) is _RowSpec else sp for sp in item[3]] for item in items]
+    flat = [r for rows in raw for r in rows]
+    return _write_columns(
+        model,
+        [item[0] for item in items],
+        [item[1] for item in items],
+        [item[2] for item in items],
+        [item[4] for item in items],
+        [len(rows) for rows in raw],
+        [r[0] for r in flat], [r[1] for r in flat], [r[2] for r in flat], [r[3] for r in flat],
+    )
+
+
+def _write_columns(
+    model: Model,
+    rules: Sequence[str],
+    labels: Sequence[str],
+    provenances: Sequence[str],
+    metas: Sequence[dict[str, Any]],
+    counts: Sequence[int],
+    cols: list[list[int]],
+    vals: list[list[float]],
+    lower: list[float],
+    upper: list[float],
+) -> list[list[int]]:
+    """The one place where a rule's rows get their labels, provenance and meta.
+
+    Item i (a rule applied once) wrote ``counts[i]`` rows, given item by item in
+    ``cols``, ``vals``, ``lower``, ``upper``. Row k of n of the item labeled L
+    is ``f"{L}.r{k}"``, its provenance ``"<provenance>; <rule>, row k of n"``
+    and its meta ``{"rule": rule, "row": "k of n", **meta}``. Returns each item's
+    row indices. add_rows checks every label (and writes nothing) before the
+    first row goes in.
+    """
+    spans = [(rule, label, f"{prov}; {rule}, row " if prov else f"{rule}, row ",
+              {"rule": rule, "row": "", **meta}, n)
+             for rule, label, prov, meta, n in zip(rules, labels, provenances, metas, counts,
+                                                   strict=True)]
+    positions = [(k, f"{k} of {n}") for n in range(max(counts, default=0) + 1)
+                 for k in range(1, n + 1)]
+    start = {n: n * (n - 1) // 2 for n in set(counts)}
+    row_labels, provs, row_metas, row_positions = [], [], [], []
+    for _, label, head, meta, n in spans:
+        for k, pos in positions[start[n]:start[n] + n]:
+            row_labels.append(f"{label}.r{k}")
+            provs.append(head + pos)
+            row_positions.append(pos)
+        row_metas += [meta] * n  # shared by the item's rows; add_rows keeps each "row"
+    if len(cols) != len(row_labels):
+        raise ModelError(f"internal: {len(cols)} rows for {len(row_labels)} labels")
+    first = model.add_rows(cols, vals, lower, upper, labels=row_labels, provenances=provs,
+                           metas=row_metas, positions=row_positions)[0] if row_labels \
+        else model.num_rows
     out, at = [], first
     for n in counts:
         out.append(list(range(at, at + n)))
@@ -498,14 +527,18 @@ def product_all(
     M_tilde = max(0.0, -m)
     m_tilde = min(0.0, -M)
     total = LinExpr.sum(deltas)
-    specs = [
-        _RowSpec(z + M_tilde * total - e, "<=", n * M_tilde),
-        _RowSpec(z - e, "<=", M_tilde),
-        _RowSpec(-z - m_tilde * total + e, "<=", -n * m_tilde),
-        _RowSpec(-z + e, "<=", -m_tilde),
+    # The rows as (columns, coefficients, lower, upper), f's constant c moved over.
+    zj, ds = z.index, [d.index for d in deltas]
+    fc, fv, c = list(e.terms), list(e.terms.values()), e.constant
+    neg_fv = [-a for a in fv]
+    specs: list[_RowSpec | _Raw] = [
+        ([zj, *ds, *fc], [1.0, *[M_tilde] * n, *neg_fv], -_INF, n * M_tilde + c),
+        ([zj, *fc], [1.0, *neg_fv], -_INF, M_tilde + c),
+        ([zj, *ds, *fc], [-1.0, *[-m_tilde] * n, *fv], -_INF, -n * m_tilde - c),
+        ([zj, *fc], [-1.0, *fv], -_INF, -m_tilde - c),
     ]
-    specs += [_RowSpec(z + m_tilde * d, "<=", 0.0) for d in deltas]
-    specs += [_RowSpec(-z - M_tilde * d, "<=", 0.0) for d in deltas]
+    specs += [([zj, d], [1.0, m_tilde], -_INF, 0.0) for d in ds]
+    specs += [([zj, d], [-1.0, -M_tilde], -_INF, 0.0) for d in ds]
     tightened = False
     if tighten and m > 0.0:
         specs += [_RowSpec(z - e - m * d, "<=", -m) for d in deltas]
@@ -732,10 +765,11 @@ def conditional_equality(
     sources = _sources(model, d)
     n = len(deltas)
     M_plus, m_minus = max(0.0, M), min(0.0, m)
-    total = LinExpr.sum(deltas)
+    # d + M⁺·Σδ ≤ n·M⁺ and d + m⁻·Σδ ≥ n·m⁻, d's constant moved over.
+    dc, dv, ds = list(d.terms), list(d.terms.values()), [v.index for v in deltas]
     specs = [
-        _RowSpec(d + M_plus * total, "<=", n * M_plus),
-        _RowSpec(d + m_minus * total, ">=", n * m_minus),
+        ([*dc, *ds], [*dv, *[M_plus] * n], -_INF, n * M_plus - d.constant),
+        ([*dc, *ds], [*dv, *[m_minus] * n], n * m_minus - d.constant, _INF),
     ]
     extra = {"M_plus": M_plus, "m_minus": m_minus, "n": n}
     meta = {"m": m, "M": M, "sources": sources, "bounds_from": origin, **extra}
@@ -870,10 +904,23 @@ class PiecewiseLinear:
         return x
 
 
-def _clean(value: float, ys: np.ndarray) -> float:
-    """0 for a bound that differs from 0 only by round-off (e.g. the last secant at x_max
-    minus y_N), so that no row carries a 1e-18 coefficient."""
-    return 0.0 if abs(value) <= 1e-12 * float(np.max(np.abs(ys))) else value
+def _cleaned(values: np.ndarray, tiny: float) -> list[float]:
+    """0 for each bound that differs from 0 only by round-off (e.g. the last secant at
+    x_max minus y_N), so that no row carries a 1e-18 coefficient."""
+    return np.where(np.abs(values) <= tiny, 0.0, values).tolist()
+
+
+def _on_grid(g: Callable[[float], float], grid: np.ndarray) -> np.ndarray:
+    """g at every grid point: one call on the array where g takes one (``v * v``), else
+    point by point."""
+    try:
+        with np.errstate(all="ignore"):
+            values = np.asarray(g(grid), dtype=float)
+        if values.shape == grid.shape:
+            return values
+    except (TypeError, ValueError):
+        pass
+    return np.array([float(g(float(t))) for t in grid])
 
 
 def _breakpoints(
@@ -889,7 +936,7 @@ def _breakpoints(
         raise ModelError(f"{name}: g(0) = {g0} and g(x_max) = {g1} must be finite")
     # Strictly increasing on a grid (a finer check than the breakpoints alone).
     grid = np.linspace(0.0, x_max, 16 * n_regions + 1)
-    values = np.array([float(g(float(t))) for t in grid])
+    values = _on_grid(g, grid)
     if not np.all(np.isfinite(values)) or not np.all(np.diff(values) > 0.0):
         raise ModelError(f"{name}: g must be finite and strictly increasing on [0, {x_max}]")
     ys = g0 + (g1 - g0) * np.arange(n_regions + 1) / n_regions
@@ -1035,11 +1082,14 @@ def piecewise_linear(
     labels += [f"{name}.{side}{i}.r1" for i in range(1, n_regions + 1) for side in ("lo", "hi")]
     _check_free_labels(model, [*labels, f"{name}.onehot", f"{name}.sum"], name)
 
-    # Rule 1's bounds of each secant over x's column bounds fix the z bounds.
-    secant_ranges = []
-    for i in range(n_regions):
-        f_i = float(slopes[i]) * x + float(intercepts[i])
-        secant_ranges.append(model.bounds_of(f_i, context=f"{name}: rule 1 for z{i + 1}"))
+    # Rule 1's bounds of each secant over x's column bounds fix the z bounds. The
+    # secants are increasing, so this is bounds_of(aᵢx + kᵢ) for every region at once.
+    x_lo, x_hi = model.bounds(x)
+    if not (math.isfinite(x_lo) and math.isfinite(x_hi)):
+        model.bounds_of(x, context=f"{name}: rule 1 for z1")  # raises, naming x
+    secant_lo = slopes * x_lo + intercepts
+    secant_hi = slopes * x_hi + intercepts
+    secant_ranges = list(zip(secant_lo.tolist(), secant_hi.tolist(), strict=True))
 
     # Given columns are validated, and new names checked, before anything is added.
     if deltas is not None:
@@ -1095,49 +1145,75 @@ def piecewise_linear(
     base += f"nonlinear function approximation {name}"
     # The same rows as product(), nonpositive_implies_off() and nonnegative_implies_off()
     # region by region, written in one batch: an approximation has thousands of rows.
-    x_sources = {x.name: model.bounds(x)}
-    items_products, items_exclusions = [], []
-    metas = []
-    for i in range(n_regions):
-        f_i = LinExpr({x.index: float(slopes[i])}, float(intercepts[i]))
-        m_i, M_i = secant_ranges[i]
-        meta1 = {"m": m_i, "M": M_i, "sources": x_sources, "bounds_from": "interval arithmetic"}
-        z, d = zs[i], deltas[i]
-        z_lo, z_hi = model.bounds(z)
-        z_sources = {z.name: (z_lo, z_hi)}
-        lo_f = LinExpr({z.index: 1.0}, -float(ys[i]))
-        hi_f = LinExpr({z.index: 1.0}, -float(ys[i + 1]))
-        m_lo, M_lo = _clean(z_lo - float(ys[i]), ys), _clean(z_hi - float(ys[i]), ys)
-        m_hi, M_hi = _clean(z_lo - float(ys[i + 1]), ys), _clean(z_hi - float(ys[i + 1]), ys)
-        meta_lo = {"m": m_lo, "M": M_lo, "eps": eps, "sources": z_sources,
-                   "bounds_from": "interval arithmetic"}
-        meta_hi = {"m": m_hi, "M": M_hi, "eps": eps, "sources": z_sources,
-                   "bounds_from": "interval arithmetic"}
-        j = i + 1
-        items_products.append(
-            ("rule 1", f"{name}.z{j}", f"{base}, z{j} = δ{j}·(a{j}·x + k{j})",
-             _rule1_rows(z.index, d.index, f_i, m_i, M_i), meta1))
-        items_exclusions += [
-            ("rule 19a", f"{name}.lo{j}", f"{base}, [z{j} <= y{i}] -> [δ{j} = 0]",
-             [_rule19a_row(d.index, lo_f, m_lo, eps)], meta_lo),
-            ("rule 19b", f"{name}.hi{j}", f"{base}, [z{j} >= y{j}] -> [δ{j} = 0]",
-             [_rule19b_row(d.index, hi_f, M_hi, eps)], meta_hi),
-        ]
-        metas.append((meta1, meta_lo, meta_hi))
+    x_sources = {x.name: (x_lo, x_hi)}
+    z_bounds = [model.bounds(z) for z in zs]
+    z_lo = np.array([b[0] for b in z_bounds])
+    z_hi = np.array([b[1] for b in z_bounds])
+    # m and M of rule 1's f = aᵢx + kᵢ and of the exclusions' zᵢ − y_{i−1} and zᵢ − yᵢ
+    # (round-off at 0 cleaned), region by region.
+    tiny = 1e-12 * float(np.max(np.abs(ys)))
+    m1, M1 = secant_lo, secant_hi
+    m_lo, M_lo = _cleaned(z_lo - ys[:-1], tiny), _cleaned(z_hi - ys[:-1], tiny)
+    m_hi, M_hi = _cleaned(z_lo - ys[1:], tiny), _cleaned(z_hi - ys[1:], tiny)
+    d_idx = np.array([v.index for v in deltas], dtype=float)
+    z_idx = np.array([v.index for v in zs], dtype=float)
+    one, x_idx = np.ones(n_regions), np.full(n_regions, float(x.index))
+    neg_inf = [-_INF] * n_regions
+
+    def columns(*arrays: np.ndarray, integer: bool = False) -> list[list[Any]]:
+        stacked = np.column_stack(arrays)
+        return (stacked.astype(np.int64) if integer else stacked).tolist()
+
+    # The rows of product(), nonpositive_implies_off() and nonnegative_implies_off()
+    # (_rule1_rows, _rule19a_row, _rule19b_row for f = aᵢx + kᵢ and zᵢ − y), every
+    # region at once: an approximation has thousands of rows.
+    r1 = (columns(d_idx, z_idx, integer=True), columns(-M1, one), neg_inf, [0.0] * n_regions)
+    r2 = (columns(d_idx, z_idx, integer=True), columns(m1, -one), neg_inf, [0.0] * n_regions)
+    r3 = (columns(d_idx, z_idx, x_idx, integer=True), columns(-m1, one, -slopes), neg_inf,
+          (-m1 + intercepts).tolist())
+    r4 = (columns(d_idx, z_idx, x_idx, integer=True), columns(M1, -one, slopes), neg_inf,
+          (M1 - intercepts).tolist())
+    lo_row = (columns(z_idx, d_idx, integer=True), columns(-one, eps - np.array(m_lo)),
+              neg_inf, (-np.array(m_lo) - ys[:-1]).tolist())
+    hi_row = (columns(z_idx, d_idx, integer=True), columns(one, np.array(M_hi) + eps),
+              neg_inf, (np.array(M_hi) + ys[1:]).tolist())
+
+    def interleave(*parts: tuple[list[Any], ...]) -> list[list[Any]]:
+        # [p1[0] region 1, p2[0] region 1, …, p1[0] region 2, …] for each of the 4 fields
+        return [[row for rows in zip(*(p[f] for p in parts), strict=True) for row in rows]
+                for f in range(4)]
+
+    products_rows = interleave(r1, r2, r3, r4)
+    exclusion_rows = interleave(lo_row, hi_row)
+    ia = "interval arithmetic"
+    m1l, M1l = m1.tolist(), M1.tolist()
+    z_sources = [{z.name: zb} for z, zb in zip(zs, z_bounds, strict=True)]
+    js = range(1, n_regions + 1)
     # Rows in the paper's order: every product, then each region's two exclusions.
-    written = _write_many(model, items_products + items_exclusions)
-    products, lower, upper = [], [], []
-    for i, (meta1, meta_lo, meta_hi) in enumerate(metas):
-        rows1 = written[i]
-        rows_lo, rows_hi = written[n_regions + 2 * i : n_regions + 2 * i + 2]
-        products.append(RuleRows("rule 1", rows1, meta1["m"], meta1["M"], meta1["sources"],
-                                 {"bounds_from": "interval arithmetic"}))
-        lower.append(RuleRows("rule 19a", rows_lo, meta_lo["m"], meta_lo["M"],
-                              meta_lo["sources"], {"bounds_from": "interval arithmetic",
-                                                   "eps": eps}))
-        upper.append(RuleRows("rule 19b", rows_hi, meta_hi["m"], meta_hi["M"],
-                              meta_hi["sources"], {"bounds_from": "interval arithmetic",
-                                                   "eps": eps}))
+    written = _write_columns(
+        model,
+        ["rule 1"] * n_regions + ["rule 19a", "rule 19b"] * n_regions,
+        [f"{name}.z{j}" for j in js]
+        + [lab for j in js for lab in (f"{name}.lo{j}", f"{name}.hi{j}")],
+        [f"{base}, z{j} = δ{j}·(a{j}·x + k{j})" for j in js]
+        + [p for j in js for p in (f"{base}, [z{j} <= y{j - 1}] -> [δ{j} = 0]",
+                                   f"{base}, [z{j} >= y{j}] -> [δ{j} = 0]")],
+        [{"m": m, "M": M, "sources": x_sources, "bounds_from": ia}
+         for m, M in zip(m1l, M1l, strict=True)]
+        + [meta for i in range(n_regions) for meta in (
+            {"m": m_lo[i], "M": M_lo[i], "eps": eps, "sources": z_sources[i],
+             "bounds_from": ia},
+            {"m": m_hi[i], "M": M_hi[i], "eps": eps, "sources": z_sources[i],
+             "bounds_from": ia})],
+        [4] * n_regions + [1] * (2 * n_regions),
+        *(a + b for a, b in zip(products_rows, exclusion_rows, strict=True)),
+    )
+    products = [RuleRows("rule 1", written[i], m1l[i], M1l[i], x_sources, {"bounds_from": ia})
+                for i in range(n_regions)]
+    lower = [RuleRows("rule 19a", written[n_regions + 2 * i], m_lo[i], M_lo[i], z_sources[i],
+                      {"bounds_from": ia, "eps": eps}) for i in range(n_regions)]
+    upper = [RuleRows("rule 19b", written[n_regions + 2 * i + 1], m_hi[i], M_hi[i],
+                      z_sources[i], {"bounds_from": ia, "eps": eps}) for i in range(n_regions)]
     one_hot = _single_row(
         model,
         "one-hot",
