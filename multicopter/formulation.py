@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 from milp import LinExpr, Model, Var, rules
+from milp.model import bulk_assembly
 
 from . import physics
 from .assumptions import Assumptions
@@ -48,6 +49,22 @@ KG_CM2_PER_KG_M2 = 1e4
 
 COMPONENT_BLOCKS = ("prop_select", "motor_select", "battery_select")
 """The booleans that choose components (δ1…δ11); a branch-and-bound branches on them first."""
+
+BRANCHING_ORDER: dict[str, tuple[str, str, str]] = {
+    # The flight time's and the power's LP bounds stay 0 until the propeller (C_T, C_P, D) and
+    # the battery (capacity, voltage, the heaviest mass) are chosen; the motor enters only
+    # through its mass. The inertias do not depend on the battery at all.
+    "flight-time": ("prop_select", "battery_select", "motor_select"),
+    "power": ("prop_select", "battery_select", "motor_select"),
+    "time-constant": ("battery_select", "motor_select", "prop_select"),
+    "price": ("prop_select", "motor_select", "battery_select"),
+    "roll-inertia": ("prop_select", "motor_select", "battery_select"),
+    "pitch-inertia": ("prop_select", "motor_select", "battery_select"),
+}
+"""Per objective, the order in which a branch-and-bound decides the components (branching
+priorities 3, 2, 1). Measured over all six objectives, N_a = 4, 6, 8 and both layouts, against
+every other order (benchmarks/README.md): e.g. flight time 9.1 s in all against 16.5 s for
+propeller, motor, battery."""
 
 OBJECTIVES: dict[str, tuple[int, str, str]] = {
     # name: (x index of Table 1, sense, what it is)
@@ -204,7 +221,8 @@ def build(catalog: Catalog, assumptions: Assumptions, spec: Spec) -> Formulation
     -------
     Formulation
     """
-    return _Builder(catalog, assumptions, spec).build()
+    with bulk_assembly():
+        return _Builder(catalog, assumptions, spec).build()
 
 
 def _interval(values: Any) -> tuple[float, float]:
@@ -228,6 +246,7 @@ class _Builder:
         self.motors = list(catalog.motors)
         self.batteries = list(catalog.batteries)
         self.pwl: dict[str, Any] = {}
+        self.n_delta = self.layout.n_delta  # x_k is column n_delta + k − 1
 
     # -- columns ------------------------------------------------------------------
 
@@ -237,7 +256,7 @@ class _Builder:
 
     def x(self, k: int) -> Var:
         """x_k (1-based)."""
-        return Var(self.layout.n_delta + k - 1, f"x{k}")
+        return Var(self.n_delta + k - 1, f"x{k}")
 
     def block(self, key: str) -> list[Var]:
         """The used columns of a block, in order."""
@@ -248,22 +267,20 @@ class _Builder:
     def _add_columns(self) -> None:
         descriptions = self._descriptions()
         for b in self.layout.blocks.values():
-            for pos, name in enumerate(b.names()):
-                used = pos < b.used
-                desc = descriptions.get(name, b.description)
-                if not used:
-                    desc = f"unused ({b.description}; {b.fit})"
-                group = f"{b.symbol}: {b.description}"
-                if b.kind == "delta":
-                    # Branch on the components first: once they are chosen, every other
-                    # boolean (the approximations' regions) follows from them.
-                    priority = 1 if b.key in COMPONENT_BLOCKS else 0
-                    self.model.add_column(
-                        name, 0, 1 if used else 0, "binary", description=desc, group=group,
-                        priority=priority,
-                    )
-                else:
-                    self.model.add_column(name, 0, 0, description=desc, group=group)
+            names = b.names()
+            descs = [descriptions.get(name, b.description) for name in names[:b.used]]
+            descs += [f"unused ({b.description}; {b.fit})"] * (len(names) - b.used)
+            group = f"{b.symbol}: {b.description}"
+            zeros = [0.0] * len(names)
+            if b.kind == "delta":
+                # Branch on the components first: once they are chosen, every other
+                # boolean (the approximations' regions) follows from them.
+                order = BRANCHING_ORDER[self.spec.objective]
+                priority = len(order) - order.index(b.key) if b.key in order else 0
+                upper = [1.0] * b.used + [0.0] * (len(names) - b.used)
+                self.model.add_columns(names, zeros, upper, "binary", descs, group, priority)
+            else:
+                self.model.add_columns(names, zeros, zeros, descriptions=descs, group=group)
 
     def _descriptions(self) -> dict[str, str]:
         L = self.layout.blocks
