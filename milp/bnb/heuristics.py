@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -48,6 +49,8 @@ class Heuristics:
         ints = problem.int_idx
         self.has_continuous = ints.size < problem.n
         self.dive_lps = 0
+        self.propagator: Any = None
+        self.priority_groups: list[np.ndarray] = []
 
     def rounded(self, x: np.ndarray) -> np.ndarray:
         """x with integer columns rounded and every column clipped to the root box."""
@@ -82,11 +85,18 @@ class Heuristics:
         cutoff: float,
         time_left: Callable[[], float | None],
     ) -> HeuristicResult:
-        """Fractional diving from a node: fix the least fractional column, re-solve, repeat.
+        """Diving from a node: fix, propagate, re-solve, repeat.
 
-        A one-hot member rounded up fixes its whole group through the row.
-        On an infeasible LP the last fixing is flipped once; a second failure,
-        or a relaxation no better than ``cutoff``, ends the dive.
+        Each step fixes one decision: while a one-hot group with a branching
+        priority has two free members, the member the relaxation likes most
+        (highest value) is set to 1 in the highest-priority such group (the
+        group the search branches on first); after that, the least fractional
+        column is rounded. With a propagator (see :meth:`use_propagator`) the
+        fixing is propagated before the LP, so the booleans it implies (a
+        piecewise-linear region outside x's bounds) are fixed without an LP of
+        their own. On an infeasible step the last fixing is flipped once (for a
+        group member: set to 0 instead); a second failure, or a relaxation no
+        better than ``cutoff``, ends the dive.
         """
         lo, hi = lower.copy(), upper.copy()
         cur = x
@@ -98,30 +108,67 @@ class Heuristics:
             f = xi - np.floor(xi)
             dist = np.minimum(f, 1.0 - f)
             frac = dist > self.int_tol
-            if not frac.any():
+            group = self._undecided_group(cur, hi)
+            if group is None and not frac.any():
                 y = self.rounded(cur)
                 if self.p.feasible(y, self.feas_tol):
                     return self._done(y, spent)
                 fs = self.fix_and_solve(cur, time_left())
                 return self._done(fs.x, spent + fs.lp_solves)
-            pick = np.flatnonzero(frac)[int(np.argmin(dist[frac]))]
-            j = int(ints[pick])
-            target = float(np.round(cur[j]))
-            old = (lo[j], hi[j])
-            lo[j] = hi[j] = target
-            r = self.relax.solve_lp(lo, hi, time_limit=time_left())
-            spent += 1
-            if r.status == "infeasible" and not flipped:
-                flipped = True
+            if group is not None:
+                j = int(group[np.argmax(cur[group])])
+                target, other = 1.0, 0.0
+            else:
+                pick = np.flatnonzero(frac)[int(np.argmin(dist[frac]))]
+                j = int(ints[pick])
+                target = float(np.round(cur[j]))
                 other = float(np.floor(cur[j])) if target > cur[j] else float(np.ceil(cur[j]))
-                if old[0] <= other <= old[1]:
-                    lo[j] = hi[j] = other
-                    r = self.relax.solve_lp(lo, hi, time_limit=time_left())
-                    spent += 1
-            if r.status != "optimal" or self.p.round_bound(r.objective) >= cutoff:
+            old = (lo[j], hi[j])
+            r, used = self._fix_and_solve_lp(lo, hi, j, target, time_left)
+            spent += used
+            if r is None or (r.status == "infeasible" and not flipped):
+                if not flipped and old[0] <= other <= old[1]:
+                    flipped = True
+                    lo[j], hi[j] = old
+                    r, used = self._fix_and_solve_lp(lo, hi, j, other, time_left)
+                    spent += used
+            if r is None or r.status != "optimal" or self.p.round_bound(r.objective) >= cutoff:
                 return self._done(None, spent)
             cur = r.x
         return self._done(None, spent)
+
+    def use_propagator(self, propagator: Any) -> None:
+        """Propagate each dive fixing with ``propagator`` (a :class:`~.propagate.Propagator`)."""
+        self.propagator = propagator
+
+    def use_priority_groups(self, groups: list[np.ndarray]) -> None:
+        """One-hot groups (member columns) to decide first, highest priority first."""
+        self.priority_groups = groups
+
+    def _undecided_group(self, x: np.ndarray, upper: np.ndarray) -> np.ndarray | None:
+        """The free members of the first priority group with two or more left, if any."""
+        for members in self.priority_groups:
+            free = members[upper[members] > 0.5]
+            if free.size >= 2:
+                return free
+        return None
+
+    def _fix_and_solve_lp(
+        self,
+        lo: np.ndarray,
+        hi: np.ndarray,
+        j: int,
+        value: float,
+        time_left: Callable[[], float | None],
+    ) -> tuple[LPResult | None, int]:
+        """Fix column j at value (in place), propagate, solve: (LP result or None, LPs)."""
+        lo[j] = hi[j] = value
+        if self.propagator is not None:
+            pr = self.propagator.run(lo, hi)
+            if pr.infeasible:
+                return None, 0
+            lo[pr.cols], hi[pr.cols] = pr.lower[pr.cols], pr.upper[pr.cols]
+        return self.relax.solve_lp(lo, hi, time_limit=time_left()), 1
 
     def _done(self, x: np.ndarray | None, spent: int) -> HeuristicResult:
         self.dive_lps += spent

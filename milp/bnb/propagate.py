@@ -46,6 +46,9 @@ class Propagated:
     cols: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
+    box: tuple[np.ndarray, np.ndarray] | None = None
+    """Every column's propagated bounds, continuous ones included: valid for any sub-box,
+    so a child node can start its propagation from it (``run(..., start=box)``)."""
 
 
 class Propagator:
@@ -95,13 +98,31 @@ class Propagator:
         nmax = np.bincount(self.row, inf_max, m)
         return cmin, cmax, smin, smax, nmin, nmax
 
-    def run(self, lower: np.ndarray, upper: np.ndarray) -> Propagated:
-        """Tighten copies of the node's bounds; report infeasibility or the integer changes."""
+    def run(
+        self,
+        lower: np.ndarray,
+        upper: np.ndarray,
+        start: tuple[np.ndarray, np.ndarray] | None = None,
+    ) -> Propagated:
+        """Tighten copies of the node's bounds; report infeasibility or the integer changes.
+
+        ``start`` is the propagated box of an enclosing node (the parent's
+        :attr:`Propagated.box`): its bounds hold here too, so the rounds begin
+        from it, on the rows of the columns whose bounds differ from it only.
+        """
         lo0, hi0 = lower, upper
-        lo, hi = lower.copy(), upper.copy()
         empty = np.zeros(0, dtype=np.int64)
         if not self.enabled:
             return Propagated(False, empty, lo0, hi0)
+        first_sub = None
+        if start is None:
+            lo, hi = lower.copy(), upper.copy()
+        else:
+            lo, hi = np.maximum(lower, start[0]), np.minimum(upper, start[1])
+            moved_cols = (lo != start[0]) | (hi != start[1])
+            dirty_rows = np.zeros(self.m, dtype=bool)
+            dirty_rows[self.row[moved_cols[self.col]]] = True
+            first_sub = np.flatnonzero(dirty_rows[self.row])
         # The rows' scale for the infeasibility test does not change between rounds.
         scale_u = self.tol * np.maximum(1.0, np.abs(np.where(np.isfinite(self.ru), self.ru, 0)))
         scale_l = self.tol * np.maximum(1.0, np.abs(np.where(np.isfinite(self.rl), self.rl, 0)))
@@ -115,7 +136,7 @@ class Propagator:
             # Only rows whose activity moved since the last round can give new bounds (the
             # others' were applied then): their nonzeros are the ones worked on below.
             if prev is None:
-                sub = np.arange(self.a.size)
+                sub = np.arange(self.a.size) if first_sub is None else first_sub
             else:
                 dirty = ((smin != prev[0]) | (smax != prev[1]) | (nmin != prev[2])
                          | (nmax != prev[3]))
@@ -177,4 +198,4 @@ class Propagator:
         moved = np.flatnonzero(self.is_int & ((lo > lo0) | (hi < hi0)))
         out_lo, out_hi = lo0.copy(), hi0.copy()
         out_lo[moved], out_hi[moved] = lo[moved], hi[moved]
-        return Propagated(False, moved, out_lo, out_hi)
+        return Propagated(False, moved, out_lo, out_hi, (lo, hi))

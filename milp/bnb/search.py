@@ -24,6 +24,10 @@ from .propagate import Propagator
 from .report import EventLog, Progress
 from .tree import Node, NodeQueue
 
+#: Children inherit their parent's propagated box (see Propagator.run's ``start``) while
+#: fewer nodes than this are open; beyond, they propagate from their own bounds.
+PROPAGATION_BOXES_MAX_OPEN = 2000
+
 
 @dataclass
 class Outcome:
@@ -81,6 +85,11 @@ class Search:
         self.brancher = Brancher(problem, options.branching, options.one_hot, options.int_tol)
         self.heur = Heuristics(problem, relaxation, options.int_tol, options.feas_tol)
         self.propagator = Propagator(problem, options.feas_tol) if options.propagate else None
+        self.heur.use_propagator(self.propagator)
+        if self.brancher.one_hot:
+            order = np.argsort(-self.brancher.group_priority, kind="stable")
+            self.heur.use_priority_groups([problem.groups[g].members for g in order
+                                           if self.brancher.group_priority[g] > 0])
         self.inc_x: np.ndarray | None = None
         self.inc_value = math.inf
         self.pool: list[tuple[float, np.ndarray]] = []  # (internal value, point), pool mode
@@ -285,8 +294,11 @@ class Search:
         self.nodes += 1
         self.stats["max_depth"] = max(self.stats["max_depth"], node.depth)
         lower, upper = node.bounds(self.p.lower, self.p.upper)
+        box = None
         if self.propagator is not None:
-            pr = self.propagator.run(lower, upper)
+            pr = self.propagator.run(lower, upper, node.prop_start)
+            node.prop_start = None
+            box = pr.box
             if pr.infeasible:
                 self.stats["infeasible"] += 1
                 self.stats["propagation_infeasible"] += 1
@@ -331,7 +343,7 @@ class Search:
                 # one-hot group (alternatives of other integer columns are not enumerated).
                 decision = self.brancher.unfixed_group_decision(rel.x, upper)
                 if decision is not None:
-                    self._branch(node, decision, bound, rel)
+                    self._branch(node, decision, bound, rel, box)
             return None
         if self.o.heuristics:
             self._run_heuristics(node, rel, lower, upper)
@@ -343,7 +355,7 @@ class Search:
         decision = self.brancher.select(
             rel.x, lower, upper, rel.value, self._prober(lower, upper, rel)
         )
-        self._branch(node, decision, bound, rel)
+        self._branch(node, decision, bound, rel, box)
         return None
 
     def _reduced_cost_fixing(
@@ -431,8 +443,17 @@ class Search:
         self.offer(point.x, node, "integer")
         self._log("integer", node, bound, self.p.objective(point.x))
 
-    def _branch(self, node: Node, decision: Decision, bound: float, rel: Relaxed) -> None:
+    def _branch(
+        self,
+        node: Node,
+        decision: Decision,
+        bound: float,
+        rel: Relaxed,
+        box: tuple[np.ndarray, np.ndarray] | None = None,
+    ) -> None:
         self._log("branched", node, bound, rel.value, decision.label)
+        if len(self.queue) > PROPAGATION_BOXES_MAX_OPEN:
+            box = None  # each open pair of siblings would keep two arrays of n bounds
         children = [
             Node(
                 self.next_id + k,
@@ -446,6 +467,7 @@ class Search:
                 ch.change,
                 rel.warm,
                 ch.pc,
+                box,
             )
             for k, ch in enumerate(decision.children)
         ]

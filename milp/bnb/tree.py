@@ -32,6 +32,9 @@ class Node:
     pc : tuple or None
         ``(column, direction, distance, parent value)`` if created by branching
         on a single column (for pseudo-cost updates).
+    prop_start : (ndarray, ndarray) or None
+        The parent's propagated box (continuous columns included), where this
+        node's propagation starts; dropped once the node is processed.
     """
 
     id: int
@@ -45,6 +48,7 @@ class Node:
     change: str = ""
     warm: Any = None
     pc: tuple[int, int, float, float] | None = None
+    prop_start: tuple[np.ndarray, np.ndarray] | None = None
 
     def bounds(
         self, root_lower: np.ndarray, root_upper: np.ndarray
