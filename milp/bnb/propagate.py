@@ -66,6 +66,11 @@ class Propagator:
         self.is_int = np.zeros(problem.n, dtype=bool)
         self.is_int[problem.int_idx] = True
         self.tol = feas_tol
+        # The rows' scale for the infeasibility test.
+        finite_ru = np.where(np.isfinite(self.ru), self.ru, 0.0)
+        finite_rl = np.where(np.isfinite(self.rl), self.rl, 0.0)
+        self.scale_u = feas_tol * np.maximum(1.0, np.abs(finite_ru))
+        self.scale_l = feas_tol * np.maximum(1.0, np.abs(finite_rl))
         self.pos = self.a > 0
         self.enabled = self.a.size > 0
         # The nonzeros grouped by column, for a per-column min/max by reduceat (ufunc.at is
@@ -74,6 +79,11 @@ class Propagator:
         sorted_cols = self.col[self.by_col]
         self.col_starts = np.flatnonzero(np.r_[True, sorted_cols[1:] != sorted_cols[:-1]])
         self.col_present = sorted_cols[self.col_starts] if sorted_cols.size else sorted_cols
+        # Where each row's and each column's nonzeros are (CSR order; by_col order), for the
+        # incremental update of the activities after a round.
+        self.row_ptr = A.indptr.astype(np.int64)
+        self.col_ptr = np.zeros(problem.n + 1, dtype=np.int64)
+        np.cumsum(np.bincount(self.col, minlength=problem.n), out=self.col_ptr[1:])
         self.pwl = [
             (int(st["x"]), np.asarray(st["deltas"], dtype=np.int64),
              np.asarray(st["breakpoints_x"], dtype=float))
@@ -85,10 +95,7 @@ class Propagator:
         self, lower: np.ndarray, upper: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Per nonzero: least and greatest contribution; per row: finite sums and inf counts."""
-        lo, hi = lower[self.col], upper[self.col]
-        with np.errstate(invalid="ignore"):
-            cmin = np.where(self.pos, self.a * lo, self.a * hi)
-            cmax = np.where(self.pos, self.a * hi, self.a * lo)
+        cmin, cmax = self._contributions(lower, upper, slice(None))
         inf_min = np.isinf(cmin)
         inf_max = np.isinf(cmax)
         m = self.m
@@ -97,6 +104,50 @@ class Propagator:
         nmin = np.bincount(self.row, inf_min, m)
         nmax = np.bincount(self.row, inf_max, m)
         return cmin, cmax, smin, smax, nmin, nmax
+
+    def _contributions(
+        self, lower: np.ndarray, upper: np.ndarray, nz: slice | np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The least and greatest a_j·x_j of the nonzeros ``nz`` over the box."""
+        a, pos, col = self.a[nz], self.pos[nz], self.col[nz]
+        lo, hi = lower[col], upper[col]
+        with np.errstate(invalid="ignore"):
+            return np.where(pos, a * lo, a * hi), np.where(pos, a * hi, a * lo)
+
+    @staticmethod
+    def _ranges(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The concatenated ranges starts[k]:ends[k], and where each range begins in it."""
+        lengths = ends - starts
+        offsets = np.cumsum(lengths) - lengths
+        idx = np.repeat(starts - offsets, lengths) + np.arange(int(lengths.sum()))
+        return idx, offsets
+
+    def _update_activity(
+        self,
+        changed: np.ndarray,
+        lo: np.ndarray,
+        hi: np.ndarray,
+        act: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Bring ``act`` (in place) up to date after the columns ``changed`` moved.
+
+        Returns the rows whose activity was recomputed and their nonzeros (in CSR order):
+        the only rows that can give new bounds in the next round. Each touched row's sums
+        are recomputed from its contributions, not updated by differences, so that no
+        round-off accumulates over the rounds.
+        """
+        cmin, cmax, smin, smax, nmin, nmax = act
+        nz_cols, _ = self._ranges(self.col_ptr[changed], self.col_ptr[changed + 1])
+        nz = self.by_col[nz_cols]
+        cmin[nz], cmax[nz] = self._contributions(lo, hi, nz)
+        rows = np.unique(self.row[nz])
+        sub, seg = self._ranges(self.row_ptr[rows], self.row_ptr[rows + 1])
+        inf_min, inf_max = np.isinf(cmin[sub]), np.isinf(cmax[sub])
+        smin[rows] = np.add.reduceat(np.where(inf_min, 0.0, cmin[sub]), seg)
+        smax[rows] = np.add.reduceat(np.where(inf_max, 0.0, cmax[sub]), seg)
+        nmin[rows] = np.add.reduceat(inf_min.astype(np.int64), seg)
+        nmax[rows] = np.add.reduceat(inf_max.astype(np.int64), seg)
+        return rows, sub
 
     def run(
         self,
@@ -114,36 +165,27 @@ class Propagator:
         empty = np.zeros(0, dtype=np.int64)
         if not self.enabled:
             return Propagated(False, empty, lo0, hi0)
-        first_sub = None
         if start is None:
             lo, hi = lower.copy(), upper.copy()
+            sub = np.arange(self.a.size)
         else:
             lo, hi = np.maximum(lower, start[0]), np.minimum(upper, start[1])
             moved_cols = (lo != start[0]) | (hi != start[1])
             dirty_rows = np.zeros(self.m, dtype=bool)
             dirty_rows[self.row[moved_cols[self.col]]] = True
-            first_sub = np.flatnonzero(dirty_rows[self.row])
-        # The rows' scale for the infeasibility test does not change between rounds.
-        scale_u = self.tol * np.maximum(1.0, np.abs(np.where(np.isfinite(self.ru), self.ru, 0)))
-        scale_l = self.tol * np.maximum(1.0, np.abs(np.where(np.isfinite(self.rl), self.rl, 0)))
-        prev = None
+            sub = np.flatnonzero(dirty_rows[self.row])
+        scale_u, scale_l = self.scale_u, self.scale_l
+        act = self._activity(lo, hi)
+        cmin_all, cmax_all, smin, smax, nmin, nmax = act
+        if np.any((nmin == 0) & (smin > self.ru + scale_u)) or np.any(
+            (nmax == 0) & (smax < self.rl - scale_l)
+        ):
+            return Propagated(True, empty, lo0, hi0)
         for _ in range(MAX_ROUNDS):
-            cmin, cmax, smin, smax, nmin, nmax = self._activity(lo, hi)
-            if np.any((nmin == 0) & (smin > self.ru + scale_u)) or np.any(
-                (nmax == 0) & (smax < self.rl - scale_l)
-            ):
-                return Propagated(True, empty, lo0, hi0)
             # Only rows whose activity moved since the last round can give new bounds (the
-            # others' were applied then): their nonzeros are the ones worked on below.
-            if prev is None:
-                sub = np.arange(self.a.size) if first_sub is None else first_sub
-            else:
-                dirty = ((smin != prev[0]) | (smax != prev[1]) | (nmin != prev[2])
-                         | (nmax != prev[3]))
-                sub = np.flatnonzero(dirty[self.row])
-            prev = (smin, smax, nmin, nmax)
+            # others' were applied then): their nonzeros, sub, are the ones worked on.
             r, a, c = self.row[sub], self.a[sub], self.col[sub]
-            cmin, cmax, pos = cmin[sub], cmax[sub], self.pos[sub]
+            cmin, cmax, pos = cmin_all[sub], cmax_all[sub], self.pos[sub]
             # Residual activity of the other columns, where it is finite.
             inf_min_here = np.isinf(cmin)
             inf_max_here = np.isinf(cmax)
@@ -191,10 +233,15 @@ class Propagator:
             if np.any(new_lo > new_hi + self.tol * np.maximum(1.0, np.abs(new_hi))):
                 return Propagated(True, empty, lo0, hi0)
             new_lo = np.minimum(new_lo, new_hi)  # a continuous crossing within tolerance
-            changed = (new_hi < hi) | (new_lo > lo)
-            if not changed.any():
+            changed = np.flatnonzero((new_hi < hi) | (new_lo > lo))
+            if not changed.size:
                 break
             lo, hi = new_lo, new_hi
+            rows, sub = self._update_activity(changed, lo, hi, act)
+            if np.any((nmin[rows] == 0) & (smin[rows] > self.ru[rows] + scale_u[rows])) or np.any(
+                (nmax[rows] == 0) & (smax[rows] < self.rl[rows] - scale_l[rows])
+            ):
+                return Propagated(True, empty, lo0, hi0)
         moved = np.flatnonzero(self.is_int & ((lo > lo0) | (hi < hi0)))
         out_lo, out_hi = lo0.copy(), hi0.copy()
         out_lo[moved], out_hi[moved] = lo[moved], hi[moved]
