@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .problem import Problem
+from .problem import OneHotGroup, Problem
 
 #: Floor of a pseudo-cost product-score factor, so that a zero gain on one
 #: side does not erase the other side's information (as in SCIP).
@@ -17,6 +17,9 @@ _SCORE_EPS = 1e-6
 RELIABLE = 1
 #: At most this many unreliable candidates are strong-branched at a node.
 STRONG_CANDIDATES = 8
+#: A priority one-hot group with at most this many free members is branched on with one
+#: child per member; a larger one is split in halves.
+NARY_GROUP_MAX = 6
 
 #: ``probe(column, new_lower, new_upper) -> child bound`` (``inf`` if infeasible).
 Probe = Callable[[int, float, float], float]
@@ -225,6 +228,8 @@ class Brancher:
             return None
         g_id, spread, free = best
         g = self.p.groups[g_id]
+        if free.size <= NARY_GROUP_MAX:
+            return self._member_decision(g, free, x)
         if spread >= 2:
             return self._group_decision(g_id, int(free[0]), x, upper)
         # The relaxation picked one member: split the free members in halves by count,
@@ -240,6 +245,21 @@ class Brancher:
         pick_left = bool(np.any(x[left] > 0.5))
         # fixing the other half to 0 keeps the pick: that child first
         children = [children[1], children[0]] if pick_left else children
+        return Decision("group", g.label, int(free[0]), children)
+
+    def _member_decision(self, g: OneHotGroup, free: np.ndarray, x: np.ndarray) -> Decision:
+        """One child per free member of a small priority group: that member on, the rest off.
+
+        A choice among a few components: every child decides the group at once, where
+        splitting in halves would spend a node (and an LP, whose bound the half-decided
+        group rarely moves) on each level. The relaxation's favourites come first.
+        """
+        names = self.p.names
+        children = []
+        for j in free[np.argsort(-x[free], kind="stable")]:
+            off = free[free != j]
+            children.append(Child(off, np.full(off.size, -np.inf), np.zeros(off.size),
+                                  f"{names[j]}=1 ({g.label})"))
         return Decision("group", g.label, int(free[0]), children)
 
     def _column_decision(self, j: int, xj: float, fj: float, value: float) -> Decision:

@@ -21,6 +21,7 @@ import dataclasses
 import math
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -61,6 +62,9 @@ class RootCuts:
     lp_solves: int
     bound_before: float
     bound_after: float
+    backend: Any = None
+    """The LP backend of ``problem`` that solved the last root LP (None if none did):
+    the search's root then starts from its basis instead of solving cold again."""
 
 
 def _knapsacks(problem: Problem) -> list[_Knapsack]:
@@ -164,6 +168,7 @@ def add_root_cuts(
         if deadline is not None and time.perf_counter() >= deadline:
             break
         lp = make_lp_backend(backend, data)
+        lp_data = data
         r = lp.solve(problem.lower, problem.upper)
         lps += 1
         if r.status != "optimal":
@@ -195,10 +200,11 @@ def add_root_cuts(
         rounds += 1
         added += new
         data = _with_rows(problem.data, rows_idx, rows_val, rows_rhs)
+    reusable = lp if lps and lp_data is data else None
     if added == 0:
-        return RootCuts(problem, 0, rounds, lps, first, last)
+        return RootCuts(problem, 0, rounds, lps, first, last, reusable)
     new_problem = dataclasses.replace(problem, data=data)
-    return RootCuts(new_problem, added, rounds, lps, first, last)
+    return RootCuts(new_problem, added, rounds, lps, first, last, reusable)
 
 
 def _with_rows(

@@ -71,7 +71,7 @@ def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> 
         deadline = None if opts.time_limit is None else start + opts.time_limit
         cuts = add_root_cuts(problem, opts.backend, deadline, opts.int_tol)
         problem = cuts.problem
-    relaxation = _relaxation(problem, opts)
+    relaxation = _relaxation(problem, opts, cuts.backend if cuts is not None else None)
     events = EventLog(opts.log) if opts.log is not None else None
     progress = (
         Progress(opts.progress_interval, opts.progress_stream)
@@ -109,10 +109,15 @@ def _options(options: BnbOptions | None, overrides: dict[str, Any]) -> BnbOption
     return dataclasses.replace(base, **overrides) if overrides else base
 
 
-def _relaxation(problem: Problem, opts: BnbOptions) -> LPRelaxation | QPRelaxation:
+def _relaxation(
+    problem: Problem, opts: BnbOptions, backend: Any = None
+) -> LPRelaxation | QPRelaxation:
+    """The node relaxation; ``backend``, if given, is an LP backend of ``problem.data`` that
+    has already solved the root (the root cut loop's)."""
     if problem.is_quadratic:
         return QPRelaxation(problem.data, opts.backend, eps=opts.qp_eps)
-    return LPRelaxation(make_lp_backend(opts.backend, problem.data))
+    return LPRelaxation(backend if backend is not None else make_lp_backend(opts.backend,
+                                                                           problem.data))
 
 
 def _unbounded_or_infeasible(
