@@ -585,8 +585,12 @@ class Model:
         what the rows imply but single-row reasoning cannot see. Kinds:
         ``"piecewise-linear"`` with ``x`` (column index), ``deltas`` (region
         booleans) and ``breakpoints_x`` (N + 1 values): δᵢ = 1 implies
-        breakpoints_x[i−1] <= x <= breakpoints_x[i] (written by
-        :func:`milp.rules.piecewise_linear`).
+        breakpoints_x[i−1] <= x <= breakpoints_x[i]; and ``y`` (column index),
+        ``slopes``, ``intercepts`` (N values): δᵢ = 1 implies y = aᵢx + kᵢ, with
+        ``shape`` ``"convex"`` (slopes nondecreasing: y is the largest of the
+        pieces, so y >= aᵢx + kᵢ for every i is valid), ``"concave"`` (y <= every
+        piece) or ``"neither"``, and ``secant_cuts`` (the modeller's request to cut
+        with the pieces; written by :func:`milp.rules.piecewise_linear`).
         """
         self.structures.append({"kind": kind, **data})
 

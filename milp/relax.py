@@ -44,6 +44,7 @@ branches without pruning that node.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import math
 import os
 import sys
@@ -160,6 +161,24 @@ class LPBackend(Protocol):
         """
         ...
 
+    def add_rows(self, rows: sp.csr_matrix, lower: np.ndarray, upper: np.ndarray) -> None:
+        """Append rows ``lower <= rows·x <= upper`` (valid cuts) for every later solve.
+
+        Earlier ``warm`` tokens may then be ignored (the backend continues from its current
+        basis instead).
+        """
+        ...
+
+
+def _appended(data: LPData, rows: sp.csr_matrix, lower: np.ndarray, upper: np.ndarray) -> LPData:
+    """``data`` with the rows appended."""
+    return dataclasses.replace(
+        data,
+        A=sp.vstack([data.A, rows], format="csr"),
+        row_lower=np.concatenate([data.row_lower, lower]),
+        row_upper=np.concatenate([data.row_upper, upper]),
+    )
+
 
 # ----------------------------------------------------------------------------
 # scipy.optimize.linprog
@@ -176,6 +195,13 @@ class LinprogBackend:
     name = "linprog"
 
     def __init__(self, data: LPData):
+        self._split(data)
+
+    def add_rows(self, rows: sp.csr_matrix, lower: np.ndarray, upper: np.ndarray) -> None:
+        """Append rows (see :meth:`LPBackend.add_rows`)."""
+        self._split(_appended(self.data, rows, lower, upper))
+
+    def _split(self, data: LPData) -> None:
         self.data = data
         A = data.A
         eq = data.row_lower == data.row_upper
@@ -338,7 +364,10 @@ class HighsBackend:
         if dc.size:
             h.changeColsCost(int(dc.size), dc.astype(np.int32), want_cost[dc])
             self._cost[dc] = want_cost[dc]
-        if warm is not None and warm is not self._current_warm:
+        if (warm is not None and warm is not self._current_warm
+                and len(warm.row_status) == self.data.m):
+            # A basis saved before cuts were added is not restored: padding it costs more
+            # than the dual simplex saves from it.
             h.setBasis(warm)
         # HiGHS's time_limit counts the object's whole run time, not this call's.
         tl = math.inf if time_limit is None else h.getRunTime() + max(float(time_limit), 1e-3)
@@ -371,6 +400,7 @@ class HighsBackend:
         sol = h.getSolution()
         x = np.asarray(sol.col_value, dtype=float)
         basis = h.getBasis()
+
         self._current_warm = basis
         return LPResult(
             "optimal",
@@ -381,6 +411,18 @@ class HighsBackend:
             iters,
         )
 
+
+    def add_rows(self, rows: sp.csr_matrix, lower: np.ndarray, upper: np.ndarray) -> None:
+        """Append rows (see :meth:`LPBackend.add_rows`); the held basis stays valid (HiGHS
+        makes the new rows' slacks basic)."""
+        rows = sp.csr_matrix(rows)
+        rows.sort_indices()
+        self._h.addRows(
+            rows.shape[0], np.asarray(lower, dtype=float), np.asarray(upper, dtype=float),
+            rows.nnz, rows.indptr[:-1].astype(np.int32), rows.indices.astype(np.int32),
+            rows.data.astype(float),
+        )
+        self.data = _appended(self.data, rows, lower, upper)
 
 #: LP backends by name (the ``backend`` option of the branch-and-bound).
 BACKENDS: dict[str, Callable[[LPData], LPBackend]] = {
@@ -439,11 +481,36 @@ class Relaxed:
     extra: dict[str, Any] = field(default_factory=dict)
 
 
-class LPRelaxation:
-    """The LP relaxation of a node: one backend call."""
+#: At most this many rounds of cut separation (and LP re-solves) at one node.
+SEPARATION_ROUNDS = 5
 
-    def __init__(self, backend: LPBackend):
+
+class Separator(Protocol):
+    """Finds valid rows that cut off an LP point (see :class:`milp.bnb.cuts.SecantCuts`)."""
+
+    def separate(
+        self, x: np.ndarray
+    ) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray] | None:
+        """Rows ``lower <= rows·x <= upper`` violated at ``x``, or None."""
+        ...
+
+    def outcome(self, improved: bool) -> None:
+        """Told after the re-solve whether the rows raised the LP bound."""
+        ...
+
+
+class LPRelaxation:
+    """The LP relaxation of a node: one backend call, or a few with a separator.
+
+    With a ``separator``, each optimal LP point is offered to it; the rows it
+    returns (valid for the whole problem) are appended to the backend for good
+    and the LP is solved again, up to :data:`SEPARATION_ROUNDS` times.
+    """
+
+    def __init__(self, backend: LPBackend, separator: Separator | None = None):
         self.backend = backend
+        self.separator = separator
+        self.cuts_added = 0
 
     def solve(
         self,
@@ -455,10 +522,25 @@ class LPRelaxation:
     ) -> Relaxed:
         """Solve the node's LP; the bound is the LP optimum."""
         r = self.backend.solve(lower, upper, warm=warm, time_limit=time_limit)
+        solves = 1
+        for _ in range(SEPARATION_ROUNDS if self.separator is not None else 0):
+            if r.status != "optimal":
+                break
+            cut = self.separator.separate(r.x)
+            if cut is None:
+                break
+            self.backend.add_rows(*cut)
+            self.cuts_added += cut[0].shape[0]
+            before = r.objective
+            r = self.backend.solve(lower, upper, warm=r.warm, time_limit=time_limit)
+            solves += 1
+            self.separator.outcome(r.status != "optimal" or r.objective > before + 1e-9
+                                   * max(1.0, abs(before)))
         if r.status != "optimal":
-            return Relaxed(r.status, message=r.message)
+            return Relaxed(r.status, message=r.message, lp_solves=solves)
         return Relaxed(
-            "optimal", r.x, r.objective, r.objective, r.warm, reduced_costs=r.reduced_costs
+            "optimal", r.x, r.objective, r.objective, r.warm, lp_solves=solves,
+            reduced_costs=r.reduced_costs,
         )
 
     def recheck(

@@ -973,6 +973,7 @@ def piecewise_linear(
     zs: Sequence[Var] | None = None,
     eps: float | None = None,
     g_inverse: Callable[[float], float] | None = None,
+    secant_cuts: bool = False,
 ) -> PiecewiseLinear:
     r"""y ≈ g(x) on [0, x_max] with N regions equally spaced on the y-axis (Fig. 3).
 
@@ -1041,6 +1042,11 @@ def piecewise_linear(
         Must be below half a region's height.
     g_inverse : callable, optional
         The exact inverse of g, to place the breakpoints without root finding.
+    secant_cuts : bool
+        Ask a branch-and-bound to cut with the secants where the LP point lies
+        below a convex approximation (above a concave one): recorded in the
+        structure, used by :class:`milp.bnb.cuts.SecantCuts`. Worth it where the
+        objective's bound runs through y; it adds no row to the model.
 
     Returns
     -------
@@ -1231,8 +1237,12 @@ def piecewise_linear(
         0.0,
     )
     # What the rows imply, for a branch-and-bound's propagation (milp.bnb.propagate).
+    steps = np.diff(slopes)
+    shape = "convex" if np.all(steps >= 0.0) else "concave" if np.all(steps <= 0.0) else "neither"
     model.add_structure("piecewise-linear", name=name, x=x.index,
-                        deltas=[d.index for d in deltas], breakpoints_x=xs.copy())
+                        deltas=[d.index for d in deltas], breakpoints_x=xs.copy(),
+                        y=y.index, slopes=slopes.copy(), intercepts=intercepts.copy(),
+                        shape=shape, secant_cuts=bool(secant_cuts))
     return PiecewiseLinear(
         name=name,
         x=x,

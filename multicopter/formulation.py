@@ -500,6 +500,9 @@ class _Builder:
             provenance="eq. 60: n³ = (n²)^1.5",
             deltas=self.block("n3_regions"), zs=self.block("n3_z"),
             g_inverse=lambda y: y ** (2.0 / 3.0),
+            # The power (eq. 61) and through it the current and the flight time are linear in
+            # n³: their LP bounds need x6 on the curve, not below it.
+            secant_cuts=self.spec.objective in ("flight-time", "power"),
         )
 
     def power_current_flight_time(self) -> None:

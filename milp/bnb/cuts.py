@@ -225,3 +225,75 @@ def _with_rows(
         data.col_upper,
         data.Q,
     )
+
+
+#: An approximation whose secant cuts have not raised the LP bound this many times in a
+#: row is no longer separated.
+SECANT_PATIENCE = 8
+
+
+class SecantCuts:
+    """Secant cuts of the convex (or concave) piecewise-linear approximations a model records.
+
+    Only approximations the modeller asked cuts for (``secant_cuts=True`` in
+    :func:`milp.rules.piecewise_linear`) are separated: a cut that the objective
+    does not feel costs a re-solve and spoils the children's warm start. A
+    piecewise-linear approximation y ≈ g(x) whose secant slopes do not decrease
+    is convex: y equals the largest of its
+    pieces, so every piece gives a valid row y >= aᵢx + kᵢ (y <= aᵢx + kᵢ for a
+    concave one). The big-M rows of the approximation leave the LP free to put y
+    far below the curve while the region booleans are fractional; one secant
+    row at the point's x closes that, and is added only when the LP point
+    violates it. Each piece is added once, for the whole tree.
+    """
+
+    def __init__(self, problem: Problem, feas_tol: float):
+        self.n = problem.n
+        self.tol = feas_tol
+        self.pieces = []
+        for st in getattr(problem.model, "structures", []):
+            if (st.get("kind") != "piecewise-linear" or not st.get("secant_cuts")
+                    or st.get("shape") not in ("convex", "concave")):
+                continue
+            self.pieces.append((int(st["x"]), int(st["y"]), np.asarray(st["slopes"], float),
+                                np.asarray(st["intercepts"], float), st["shape"] == "convex"))
+        self.added: set[tuple[int, int]] = set()
+        # Consecutive separations of each approximation that did not raise the LP bound;
+        # at SECANT_PATIENCE the approximation is no longer separated (the objective does
+        # not care where its y lies).
+        self.futile = [0] * len(self.pieces)
+        self._last: list[int] = []
+
+    def __bool__(self) -> bool:
+        return bool(self.pieces)
+
+    def outcome(self, improved: bool) -> None:
+        """Whether the re-solve after the last separation raised the bound."""
+        for s_id in self._last:
+            self.futile[s_id] = 0 if improved else self.futile[s_id] + 1
+        self._last = []
+
+    def separate(self, x: np.ndarray) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray] | None:
+        """The most violated piece of each approximation at x, if violated and new."""
+        idx, val, lo, hi = [], [], [], []
+        self._last = []
+        for s_id, (xj, yj, a, k, convex) in enumerate(self.pieces):
+            if self.futile[s_id] >= SECANT_PATIENCE:
+                continue
+            on_x = a * x[xj] + k
+            i = int(np.argmax(on_x) if convex else np.argmin(on_x))
+            gap = (on_x[i] - x[yj]) if convex else (x[yj] - on_x[i])
+            if gap <= self.tol * max(1.0, abs(on_x[i])) or (s_id, i) in self.added:
+                continue
+            self.added.add((s_id, i))
+            self._last.append(s_id)
+            idx.append([yj, xj])
+            val.append([1.0, -float(a[i])])
+            lo.append(float(k[i]) if convex else -np.inf)
+            hi.append(np.inf if convex else float(k[i]))
+        if not idx:
+            return None
+        rows = sp.csr_matrix((np.concatenate(val), np.concatenate(idx),
+                              np.arange(0, 2 * len(idx) + 1, 2)), shape=(len(idx), self.n))
+        return rows, np.asarray(lo), np.asarray(hi)
+

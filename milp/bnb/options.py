@@ -57,6 +57,10 @@ class BnbOptions:
     cuts : bool
         Extended knapsack cover cuts at the root (linear objectives only), in
         rounds while they are violated and the root bound moves.
+    secant_cuts : bool
+        At every node, the secant rows of the convex (or concave) piecewise-
+        linear approximations the model records, where the LP point violates
+        them (see :class:`milp.bnb.cuts.SecantCuts`); linear objectives only.
     backend : str
         LP backend (see :data:`milp.relax.BACKENDS`): ``linprog`` or ``highspy``;
         by default ``highspy`` when that package is installed, else ``linprog``
@@ -98,6 +102,7 @@ class BnbOptions:
     heuristics: bool = True
     propagate: bool = True
     cuts: bool = True
+    secant_cuts: bool = True
     backend: str = field(default_factory=lambda: default_backend())
     log: str | Path | TextIO | None = None
     progress_interval: float | None = 5.0

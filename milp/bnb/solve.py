@@ -10,7 +10,7 @@ from typing import Any
 from ..model import Model
 from ..relax import LPRelaxation, QPRelaxation, make_lp_backend
 from ..result import SolveResult, relative_gap
-from .cuts import add_root_cuts
+from .cuts import SecantCuts, add_root_cuts
 from .options import BnbOptions, option_names
 from .problem import Problem, build_problem
 from .report import EventLog, Progress
@@ -116,8 +116,9 @@ def _relaxation(
     has already solved the root (the root cut loop's)."""
     if problem.is_quadratic:
         return QPRelaxation(problem.data, opts.backend, eps=opts.qp_eps)
-    return LPRelaxation(backend if backend is not None else make_lp_backend(opts.backend,
-                                                                           problem.data))
+    lp = backend if backend is not None else make_lp_backend(opts.backend, problem.data)
+    secants = SecantCuts(problem, opts.feas_tol) if opts.secant_cuts else None
+    return LPRelaxation(lp, secants if secants else None)
 
 
 def _unbounded_or_infeasible(

@@ -14,6 +14,7 @@ from milp.bnb import search as search_module
 from milp.bnb.cuts import add_root_cuts
 from milp.bnb.problem import build_problem
 from milp.bnb.propagate import Propagator
+from milp.oracle import solve as oracle_solve
 from milp.relax import HighsBackend, LinprogBackend, LPData
 
 ALL_OPTIONS = [
@@ -532,3 +533,89 @@ def test_solution_pool_returns_every_tied_optimum():
     assert "pool" not in plain.stats
     with pytest.raises(ValueError, match="pool_rel_tol"):
         solve(m, pool_rel_tol=-1.0)
+
+
+# -- secant cuts of convex piecewise-linear approximations ------------------------------------
+
+
+def convex_pwl_model(seed: int, shape: str = "convex", cuts: bool = True) -> tuple[Model, object]:
+    """min y + c·x over a few choices that set x, with y ≈ g(x) convex (x²) or concave (√x)."""
+    from milp.rules import piecewise_linear
+
+    rng = np.random.default_rng(900 + seed)
+    m = Model(f"pwl_{shape}_{seed}")
+    picks = [m.add_binary(f"pick{i}") for i in range(4)]
+    x = m.add_column("x", 0, 10)
+    y = m.add_column("y", 0, 100 if shape == "convex" else math.sqrt(10))
+    where = rng.uniform(0.5, 9.5, 4)
+    m.add_row(x - LinExpr.sum(float(w) * p for w, p in zip(where, picks, strict=True)), "==", 0,
+              label="x_is_the_pick")
+    m.add_row(LinExpr.sum(picks), "==", 1, label="one_pick")
+    def square(v: float) -> float:
+        return v * v
+
+    g, g_inv = (square, math.sqrt) if shape == "convex" else (math.sqrt, square)
+    pwl = piecewise_linear(m, x, y, g, 10.0, 12, name="g", g_inverse=g_inv, secant_cuts=cuts)
+    sign = 1.0 if shape == "convex" else -1.0  # a concave y is worth maximising
+    m.set_objective(sign * y + LinExpr.sum(float(c) * p for c, p in
+                                           zip(rng.uniform(0, 30, 4), picks, strict=True)))
+    return m, pwl
+
+
+@pytest.mark.parametrize("shape", ["convex", "concave"])
+def test_secant_cuts_keep_every_feasible_point_and_the_optimum(shape):
+    from milp.bnb.cuts import SecantCuts
+
+    for seed in range(6):
+        m, pwl = convex_pwl_model(seed, shape)
+        assert m.structures[0]["shape"] == shape and m.structures[0]["secant_cuts"]
+        p = build_problem(m, 1e-6)
+        sep = SecantCuts(p, 1e-7)
+        # every piece, cut or not, holds at every point of the approximation
+        for xv in np.linspace(0.0, 10.0, 41):
+            yv = pwl.value(xv)
+            pt = np.zeros(p.n)
+            pt[pwl.x.index], pt[pwl.y.index] = xv, yv
+            assert sep.separate(pt) is None, (seed, xv)
+        ours = solve(m)
+        assert ours.status == "optimal"
+        # exact: each pick fixes x, and y is the approximation's value there
+        xs, cs = m.row("x_is_the_pick").coefficients, m.objective.terms
+        sign = 1.0 if shape == "convex" else -1.0
+        exact = min(sign * pwl.value(-xs[j]) + cs[j] for j in range(4))
+        assert ours.objective == pytest.approx(exact, rel=1e-9)
+        assert oracle_solve(m).objective == pytest.approx(exact, rel=1e-6)
+
+
+def test_secant_cuts_cut_a_point_below_the_curve_and_tighten_the_root():
+    from milp.bnb.cuts import SecantCuts
+
+    m, pwl = convex_pwl_model(0)
+    p = build_problem(m, 1e-6)
+    sep = SecantCuts(p, 1e-7)
+    pt = np.zeros(p.n)
+    pt[pwl.x.index], pt[pwl.y.index] = 5.0, 1.0  # x² = 25: far below the curve
+    rows, lo, hi = sep.separate(pt)
+    assert rows.shape[0] == 1 and np.isinf(hi[0])
+    assert (rows @ pt)[0] < lo[0]  # violated ...
+    assert sep.separate(pt) is None  # ... and each piece is added once
+    with_cuts = solve(m, secant_cuts=True)
+    without = solve(m, secant_cuts=False)
+    assert with_cuts.objective == pytest.approx(without.objective, rel=1e-9)
+    unflagged, _ = convex_pwl_model(0, cuts=False)
+    assert not SecantCuts(build_problem(unflagged, 1e-6), 1e-7)  # only where asked for
+
+
+@pytest.mark.parametrize("backend", [HighsBackend, LinprogBackend])
+def test_lp_backends_add_rows_and_keep_old_warm_starts(backend):
+    import scipy.sparse as sp
+
+    A = sp.csr_matrix(np.array([[1.0, 1.0]]))
+    data = LPData(A, np.array([-np.inf]), np.array([4.0]), np.array([-1.0, -2.0]),
+                  np.zeros(2), np.full(2, 3.0))
+    lp = backend(data)
+    first = lp.solve(data.col_lower, data.col_upper)
+    assert first.objective == pytest.approx(-7.0)  # x = (1, 3)
+    lp.add_rows(sp.csr_matrix(np.array([[0.0, 1.0]])), np.array([-np.inf]), np.array([2.0]))
+    again = lp.solve(data.col_lower, data.col_upper, warm=first.warm)
+    assert again.status == "optimal" and again.objective == pytest.approx(-6.0)  # x = (2, 2)
