@@ -13,7 +13,8 @@ Two tools for auditors and for people teaching big-M modeling:
 :func:`audit` (``multicopter audit``)
     Rows and columns by block and by equation, unused columns, blocks too small,
     every big-M with its size, the dynamic range (:func:`milp.stats.matrix_stats`)
-    and the differences between the paper layout and the consistent one.
+    and the differences between the paper layout and the consistent one (the compact
+    layout: between it and the consistent one).
 
 Both return JSON-ready dicts; :func:`format_explanation` and :func:`format_audit`
 turn them into text.
@@ -35,7 +36,7 @@ from milp.stats import matrix_stats
 
 from .errors import UserInputError
 from .formulation import Formulation, Spec, build
-from .layout import SCALAR_DESCRIPTIONS
+from .layout import LAYOUTS, SCALAR_DESCRIPTIONS
 
 # ----------------------------------------------------------------------------
 # The paper's equations, in words
@@ -720,25 +721,30 @@ def _structure(form: Formulation) -> dict[str, Any]:
     }
 
 
-def _compare(paper: dict[str, Any], consistent: dict[str, Any]) -> dict[str, Any]:
-    pb = {b["key"]: b for b in paper["blocks"]}
-    cb = {b["key"]: b for b in consistent["blocks"]}
+def _compare(first: dict[str, Any], second: dict[str, Any]) -> dict[str, Any]:
+    """Two layouts' structures side by side; keys are prefixed with the layouts' names
+    (``paper_size``, ``consistent_size``; the compact layout against the consistent one)."""
+    a, b = first["layout"], second["layout"]
+    pb = {blk["key"]: blk for blk in first["blocks"]}
+    cb = {blk["key"]: blk for blk in second["blocks"]}
     blocks = []
-    for key in pb:
-        p, c = pb[key], cb.get(key)
-        blocks.append({"key": key, "description": p["description"],
-                       "paper_symbol": p["symbol"], "paper_size": p["size"],
-                       "paper_used": p["used"],
-                       "consistent_symbol": c["symbol"] if c else None,
-                       "consistent_size": c["size"] if c else 0,
-                       "needed": p["needed"], "differs": not c or c["size"] != p["size"]})
-    pe = {e["key"]: e for e in paper["equations"]}
-    ce = {e["key"]: e for e in consistent["equations"]}
+    for key in list(pb) + [k for k in cb if k not in pb]:
+        p, c = pb.get(key), cb.get(key)
+        blocks.append({"key": key, "description": (p or c)["description"],
+                       f"{a}_symbol": p["symbol"] if p else None,
+                       f"{a}_size": p["size"] if p else 0,
+                       f"{a}_used": p["used"] if p else 0,
+                       f"{b}_symbol": c["symbol"] if c else None,
+                       f"{b}_size": c["size"] if c else 0,
+                       "needed": (p or c)["needed"],
+                       "differs": not (p and c) or c["size"] != p["size"]})
+    pe = {e["key"]: e for e in first["equations"]}
+    ce = {e["key"]: e for e in second["equations"]}
     equations = []
     for key in list(pe) + [k for k in ce if k not in pe]:
         p, c = pe.get(key), ce.get(key)
         if p is None or c is None:
-            status = "only in the " + ("consistent" if p is None else "paper") + " layout"
+            status = "only in the " + (b if p is None else a) + " layout"
         elif set(p["rules"]) != set(c["rules"]) or p["blocks"] != c["blocks"]:
             status = "written differently"
         elif p["rows"] != c["rows"]:
@@ -747,14 +753,15 @@ def _compare(paper: dict[str, Any], consistent: dict[str, Any]) -> dict[str, Any
             status = "same"
         equations.append({
             "key": key,
-            "paper_rows": p["rows"] if p else 0, "paper_rules": p["rules"] if p else {},
-            "consistent_rows": c["rows"] if c else 0,
-            "consistent_rules": c["rules"] if c else {},
+            f"{a}_rows": p["rows"] if p else 0, f"{a}_rules": p["rules"] if p else {},
+            f"{b}_rows": c["rows"] if c else 0,
+            f"{b}_rules": c["rules"] if c else {},
             "status": status,
             "note": (p or c)["provenance"],
         })
     return {
-        "totals": {k: {"paper": paper[k], "consistent": consistent[k]}
+        "layouts": [a, b],
+        "totals": {k: {a: first[k], b: second[k]}
                    for k in ("columns", "rows", "nonzeros", "integers")},
         "blocks": blocks,
         "equations": equations,
@@ -771,19 +778,20 @@ def audit(
     catalog, assumptions : Catalog, Assumptions
         As for :func:`multicopter.formulation.build`.
     spec : Spec
-        N_a, payload, objective and the layout to report; the other layout is
-        built too, for the comparison (the paper layout only where Table 4 has it).
+        N_a, payload, objective and the layout to report; another layout is
+        built too, for the comparison: paper against consistent (the paper layout only
+        where Table 4 has it), compact against consistent.
 
     Returns
     -------
     dict
         ``report`` (the structure of the spec's layout), ``comparison`` (paper vs
-        consistent, or None when the paper layout does not exist for this spec),
-        and the spec.
+        consistent or consistent vs compact, or None when the paper layout does not
+        exist for this spec), and the spec.
     """
     form = build(catalog, assumptions, spec)
     report = _structure(form)
-    other_layout = "consistent" if spec.layout == "paper" else "paper"
+    other_layout = "paper" if spec.layout == "consistent" else "consistent"
     try:
         other = build(catalog, assumptions, _replace(spec, other_layout))
     except UserInputError as exc:
@@ -792,8 +800,9 @@ def audit(
     else:
         why = ""
         o = _structure(other)
-        paper, cons = (report, o) if spec.layout == "paper" else (o, report)
-        comparison = _compare(paper, cons)
+        order = list(LAYOUTS)
+        first, second = sorted((report, o), key=lambda r: order.index(r["layout"]))
+        comparison = _compare(first, second)
     report.pop("names")
     return {
         "actuators": spec.n_actuators,
@@ -891,24 +900,24 @@ def format_audit(a: dict[str, Any], *, show_all: bool = False) -> str:
         out.append(f"Paper vs consistent layout: not available ({a['comparison_unavailable']})")
         return "\n".join(out)
     t = comp["totals"]
+    p, c = comp["layouts"]
     out += [
-        "Paper layout vs consistent layout: "
-        + ", ".join(f"{k} {v['paper']} vs {v['consistent']}" for k, v in t.items()),
+        f"{p.capitalize()} layout vs {c} layout: "
+        + ", ".join(f"{k} {v[p]} vs {v[c]}" for k, v in t.items()),
         tabulate(
-            [[b["description"], b["paper_symbol"], b["paper_size"], b["paper_used"],
-              b["consistent_symbol"] or "-", b["consistent_size"], b["needed"]]
+            [[b["description"], b[f"{p}_symbol"] or "-", b[f"{p}_size"], b[f"{p}_used"],
+              b[f"{c}_symbol"] or "-", b[f"{c}_size"], b["needed"]]
              for b in comp["blocks"] if b["differs"]],
-            headers=["block (sizes that differ)", "paper", "size", "used", "consistent", "size",
-                     "needed"],
+            headers=["block (sizes that differ)", p, "size", "used", c, "size", "needed"],
         ),
         "",
         tabulate(
-            [[e["key"], e["status"], e["paper_rows"],
-              ", ".join(e["paper_rules"]) or "-", e["consistent_rows"],
-              ", ".join(e["consistent_rules"]) or "-"]
+            [[e["key"], e["status"], e[f"{p}_rows"],
+              ", ".join(e[f"{p}_rules"]) or "-", e[f"{c}_rows"],
+              ", ".join(e[f"{c}_rules"]) or "-"]
              for e in comp["equations"] if e["status"] != "same"],
-            headers=["equation", "difference", "paper rows", "paper rules", "consistent rows",
-                     "consistent rules"],
+            headers=["equation", "difference", f"{p} rows", f"{p} rules", f"{c} rows",
+                     f"{c} rules"],
         ),
     ]
     return "\n".join(out)

@@ -408,8 +408,9 @@ def add_limit_rows(builder: Any, limits: DesignLimits) -> list[str]:
     Parameters
     ----------
     builder : multicopter.formulation._Builder
-        The formulation's builder after eqs. 12–74 are written: its ``model``, ``x(k)``,
-        ``block(key)``, ``_triples()``, catalog ``cat``, assumptions ``a`` and ``spec``.
+        The formulation's builder after eqs. 12–74 are written: its ``model``, ``layout``,
+        ``x(k)``, ``block(key)``, ``_triples()``, catalog ``cat``, assumptions ``a`` and
+        ``spec``.
     limits : DesignLimits
 
     Returns
@@ -494,6 +495,15 @@ class _LimitRows:
     def triples(self) -> list[tuple[Any, FullThrottle, float]]:
         """(time-constant column z_t, full-throttle point, τ_t) per triple, eq. 35's order."""
         if self._triple_cache is None:
+            if "time_constant" not in self.b.layout.blocks:
+                # The compact layout's time constants are per (propeller, motor) pair: no
+                # column is τ_t for exactly one triple t, so Σ_t (c_t / τ_t) z_t has no
+                # counterpart there (forbidding the violating triples would be exact).
+                raise UserInputError(
+                    f"the full-throttle limits and --min-thrust-to-weight are written through "
+                    f"the per-triple time-constant columns of eq. 35, which the "
+                    f"{self.b.layout.name} layout does not have: use --layout consistent"
+                )
             zs = self.b.block("time_constant")
             out = []
             for z, (p, m, b) in zip(zs, self.b._triples(), strict=True):

@@ -40,7 +40,15 @@ from .catalog import Catalog
 from .constraints import DesignLimits, add_limit_rows
 from .design import evaluate
 from .errors import UserInputError
-from .layout import SCALAR_DESCRIPTIONS, Layout, Sizes, consistent_layout, paper_layout
+from .layout import (
+    LAYOUTS,
+    SCALAR_DESCRIPTIONS,
+    Layout,
+    Sizes,
+    compact_layout,
+    consistent_layout,
+    paper_layout,
+)
 
 MS_PER_S = 1e3
 """Model units of a time constant (ms) per second."""
@@ -108,7 +116,8 @@ class Spec:
     objective : str
         A key of :data:`OBJECTIVES`.
     layout : str
-        ``"paper"`` (Table 4 exactly) or ``"consistent"``.
+        ``"paper"`` (Table 4 exactly), ``"consistent"`` or ``"compact"`` (a key of
+        :data:`multicopter.layout.LAYOUTS`).
     limits : DesignLimits, optional
         The designer's limits (:mod:`multicopter.constraints`), written as ``limit_*`` rows.
     """
@@ -128,8 +137,9 @@ class Spec:
             raise UserInputError(f"--actuators {self.n_actuators}: must be an integer >= 2")
         if not (math.isfinite(self.payload_kg) and self.payload_kg >= 0):
             raise UserInputError(f"--payload {self.payload_kg}: must be a number >= 0 kg")
-        if self.layout not in ("paper", "consistent"):
-            raise UserInputError(f"--layout {self.layout!r}: choose 'paper' or 'consistent'")
+        if self.layout not in LAYOUTS:
+            raise UserInputError(f"--layout {self.layout!r}: choose one of "
+                                 + ", ".join(repr(k) for k in LAYOUTS))
         if self.limits is not None and not isinstance(self.limits, DesignLimits):
             raise TypeError(f"Spec.limits must be a DesignLimits, got {type(self.limits)}")
 
@@ -195,7 +205,8 @@ def layout_for(spec: Spec, catalog: Catalog, assumptions: Assumptions) -> Layout
                 f"this catalog has {sizes[0]}, {sizes[1]}, {sizes[2]}: use --layout consistent"
             )
         return paper_layout(spec.n_actuators)
-    return consistent_layout(
+    make = compact_layout if spec.layout == "compact" else consistent_layout
+    return make(
         Sizes(
             *sizes,
             spec.n_actuators,
@@ -305,17 +316,38 @@ class _Builder:
             out[name("battery_ah", i)] = f"capacity of battery {b.number} if selected [Ah]"
             out[name("current", i)] = f"current if battery {b.number} is selected [A]"
             out[name("inv_flight_time", i)] = f"1/flight time if battery {b.number} [1/h]"
-        for pos, (p, m, b) in enumerate(self._triples()):
-            out[name("time_constant", pos)] = (
-                f"time constant of propeller {p.number}, motor {m.number}, battery {b.number} "
-                "if all three are selected [ms]"
-            )
+        if "time_constant" in L:
+            for pos, (p, m, b) in enumerate(self._triples()):
+                out[name("time_constant", pos)] = (
+                    f"time constant of propeller {p.number}, motor {m.number}, battery "
+                    f"{b.number} if all three are selected [ms]"
+                )
+        else:  # compact layout
+            for pos, (p, m) in enumerate(self._pairs()):
+                out[name("time_constant_pm", pos)] = (
+                    f"time constant of propeller {p.number}, motor {m.number} with the "
+                    "selected battery, if both are selected [ms]"
+                )
+            for axis in ("roll", "pitch"):
+                for key, comps, what in (("prop_dist2", self.props, "propeller"),
+                                         ("motor_dist2", self.motors, "motor")):
+                    for pos, (k, c) in enumerate((k, c) for k in range(self.layout.sizes.n_arms)
+                                                 for c in comps):
+                        out[name(f"{axis}_{key}", pos)] = (
+                            f"{axis} distance² of arm {k + 1} if {what} {c.number} is "
+                            "selected [m²]"
+                        )
         return out
 
     def _triples(self) -> list[tuple[Any, Any, Any]]:
         # x49 is (p1, m1, b1) (eq. 35) and x96 is (p4, m3, b4) (eq. 39); the order in
         # between is not printed: propeller outermost, battery innermost (an assumption).
         return [(p, m, b) for p in self.props for m in self.motors for b in self.batteries]
+
+    def _pairs(self) -> list[tuple[Any, Any]]:
+        # The compact layout's time constants and the consistent layout's actuator inertias:
+        # propeller outermost, as in _triples.
+        return [(p, m) for p in self.props for m in self.motors]
 
     def bound(self, var: Var, lo: float, hi: float) -> None:
         self.model.set_bounds(var, lo, hi)
@@ -358,10 +390,14 @@ class _Builder:
     def _units(self) -> dict[str, float]:
         out = {f"x{k}": KG_CM2_PER_KG_M2 for k in range(9, 16)}
         out["x16"] = MS_PER_S
+        blocks = self.layout.blocks
         for key in ("motor_inertia", "prop_inertia", "act_roll_inertia", "act_pitch_inertia",
                     "frame_roll_inertia", "frame_pitch_inertia"):
-            out.update({n: KG_CM2_PER_KG_M2 for n in self.layout.blocks[key].names()})
-        out.update({n: MS_PER_S for n in self.layout.blocks["time_constant"].names()})
+            if key in blocks:  # the compact layout's inertia blocks are distances² in m²
+                out.update({n: KG_CM2_PER_KG_M2 for n in blocks[key].names()})
+        for key in ("time_constant", "time_constant_pm"):
+            if key in blocks:
+                out.update({n: MS_PER_S for n in blocks[key].names()})
         return out
 
     def selection(self) -> None:
@@ -468,27 +504,64 @@ class _Builder:
         jp = [p.inertia_kg_m2 * KG_CM2_PER_KG_M2 for p in self.props]
         self.bound(self.x(15), min(jm) + min(jp), max(jm) + max(jp))
 
+    def _tau_ms(self, p: Any, m: Any, b: Any) -> float:
+        """The time constant of eqs. 32–39 of one triple [ms]."""
+        return evaluate(self.cat, self.a, p.number, m.number, b.number, self.Na,
+                        self.spec.payload_kg).time_constant_s * MS_PER_S
+
     def time_constants(self) -> None:
         P, M = self.block("prop_select"), self.block("motor_select")
         B = self.block("battery_select")
-        zs = self.block("time_constant")
-        taus = []
-        for z, (p, m, b) in zip(zs, self._triples(), strict=True):
-            tau = evaluate(self.cat, self.a, p.number, m.number, b.number, self.Na,
-                           self.spec.payload_kg).time_constant_s * MS_PER_S
-            taus.append(tau)
-            self.bound(z, 0, tau)
-            deltas = [P[p.number - 1], M[m.number - 1], B[b.number - 1]]
-            rules.product_all(self.model, z, deltas, LinExpr.of(tau),
-                              label=f"eq35[p{p.number}m{m.number}b{b.number}]",
-                              provenance=f"eqs. 32–39: time constant of (p{p.number}, "
-                              f"m{m.number}, b{b.number}) = {tau:.4g} ms")
+        if "time_constant_pm" in self.layout.blocks:
+            zs, taus = self._time_constants_per_pair(P, M, B)
+        else:
+            zs = self.block("time_constant")
+            taus = []
+            for z, (p, m, b) in zip(zs, self._triples(), strict=True):
+                tau = self._tau_ms(p, m, b)
+                taus.append(tau)
+                self.bound(z, 0, tau)
+                deltas = [P[p.number - 1], M[m.number - 1], B[b.number - 1]]
+                rules.product_all(self.model, z, deltas, LinExpr.of(tau),
+                                  label=f"eq35[p{p.number}m{m.number}b{b.number}]",
+                                  provenance=f"eqs. 32–39: time constant of (p{p.number}, "
+                                  f"m{m.number}, b{b.number}) = {tau:.4g} ms")
         self.eq(self.x(16), LinExpr.sum(zs), "eq40", "eq. 40: time constant")
         self.bound(self.x(16), min(taus), max(taus))
         tau_max = self.a.max_time_constant_s
         if math.isfinite(tau_max):
             self.model.add_row(self.x(16), "<=", tau_max * MS_PER_S, label="eq41",
                                provenance=f"eq. 41: τ ≤ τ_max = {tau_max:g} s")
+
+    def _time_constants_per_pair(
+        self, P: list[Var], M: list[Var], B: list[Var]
+    ) -> tuple[list[Var], list[float]]:
+        """The compact layout's eqs. 32–39: z_pm = (δ_p ∧ δ_m)·f_pm, f_pm = Σ_b τ_pmb δ_b.
+
+        Rule 4 with the caller's bounds (m, M) = (min_b τ_pmb, max_b τ_pmb): valid because
+        the battery row Σ_b δ_b = 1 (eq. 14) holds at every feasible point, where f_pm is
+        then the τ of the selected battery, and in the LP relaxation, where δ_b ≥ 0 and the
+        same row make f_pm a convex combination of the τ_pmb. Interval arithmetic alone
+        would give [0, Σ_b τ_pmb]. At every boolean point z_pm is the triple's τ if p and
+        m are selected and 0 otherwise, so x16 = Σ_pm z_pm is eq. 40's value.
+
+        Returns the columns and every triple's τ [ms] (for x16's bounds).
+        """
+        zs = self.block("time_constant_pm")
+        taus = []
+        for z, (p, m) in zip(zs, self._pairs(), strict=True):
+            tau_b = [self._tau_ms(p, m, b) for b in self.batteries]
+            taus += tau_b
+            lo, hi = _interval(tau_b)
+            self.bound(z, 0, hi)
+            f = LinExpr.sum(t * d for t, d in zip(tau_b, B, strict=True))
+            rules.product_all(self.model, z, [P[p.number - 1], M[m.number - 1]], f,
+                              bounds=(lo, hi), label=f"eq35[p{p.number}m{m.number}]",
+                              provenance=f"eqs. 32–39 (compact layout): time constant of "
+                              f"(p{p.number}, m{m.number}) = Σ_b τ_b δ_b, τ_b in "
+                              f"[{lo:.4g}, {hi:.4g}] ms (bounds valid by the one-hot "
+                              "battery row of eq. 14)")
+        return zs, taus
 
     def n_cubed(self) -> None:
         x5, x6 = self.x(5), self.x(6)
@@ -573,15 +646,20 @@ class _Builder:
         mF = self.a.frame_mass_per_length_kg_m
         unit = KG_CM2_PER_KG_M2
         paper = self.spec.layout == "paper"
+        compact = self.spec.layout == "compact"
         for axis, eqs in (("roll", (42, 46, 48, 52, 54)), ("pitch", (44, 49, 51, 55, 57))):
             dist = self.block(f"{axis}_dist")
             dist2 = self.block(f"{axis}_dist2")
             deltas = self.block(f"{axis}_regions")
             zs = self.block(f"{axis}_z")
             n = self.layout.region_counts[axis]
-            act = self.block(f"act_{axis}_inertia")
-            frm = self.block(f"frame_{axis}_inertia")
-            act_terms, frame_terms = [], []
+            if compact:
+                u_all = self.block(f"{axis}_prop_dist2")
+                v_all = self.block(f"{axis}_motor_dist2")
+            else:
+                act = self.block(f"act_{axis}_inertia")
+                frm = self.block(f"frame_{axis}_inertia")
+            act_terms, frame_terms = [], []  # columns, or (compact) one expression per arm
             for k, (dk, d2k) in enumerate(zip(dist, dist2, strict=True)):
                 c = float(coef[axis][k])
                 dmax = c * lf_max
@@ -637,8 +715,13 @@ class _Builder:
                             f"arm {k + 1} if propeller {p.number} (conditional equality)",
                         )
                     frame_terms.append(v)
+                elif compact:
+                    act_k, frame_k = self._arm_inertia_shares(
+                        axis, k, d2k, hi_d2, eqs, u_all, v_all)
+                    act_terms.append(act_k)
+                    frame_terms.append(frame_k)
                 else:
-                    pairs = [(p, m) for p in self.props for m in self.motors]
+                    pairs = self._pairs()
                     for v, (p, m) in zip(act[k * len(pairs):(k + 1) * len(pairs)], pairs,
                                          strict=True):
                         mass = unit * (p.mass_kg + m.mass_kg)
@@ -663,15 +746,55 @@ class _Builder:
                         frame_terms.append(v)
             xa = self.x(9 if axis == "roll" else 10)
             xf = self.x(11 if axis == "roll" else 12)
+            note = (f" of eqs. {eqs[1]}–{eqs[1] + 1} resp. {eqs[3]}–{eqs[3] + 1} written on "
+                    "the per-component distances² (compact layout)") if compact else ""
             self.eq(xa, 2 * LinExpr.sum(act_terms), f"eq{eqs[2]}",
-                    f"eq. {eqs[2]}: actuator {axis} inertia (2 actuators per arm)")
+                    f"eq. {eqs[2]}: actuator {axis} inertia (2 actuators per arm)"
+                    + (f", the arms' inertias{note}" if note else ""))
             self.eq(xf, 2 * LinExpr.sum(frame_terms), f"eq{eqs[4]}",
-                    f"eq. {eqs[4]}: frame {axis} inertia (2 half-arms per arm)")
-            self.bound(xa, 0, 2 * sum(self.model.bounds(v)[1] for v in act_terms))
-            self.bound(xf, 0, 2 * sum(self.model.bounds(v)[1] for v in frame_terms))
+                    f"eq. {eqs[4]}: frame {axis} inertia (2 half-arms per arm)"
+                    + (f", the arms' inertias{note}" if note else ""))
+            self.bound(xa, 0, 2 * sum(self.model.bounds_of(t)[1] for t in act_terms))
+            self.bound(xf, 0, 2 * sum(self.model.bounds_of(t)[1] for t in frame_terms))
             act_sum[axis], frame_sum[axis] = xa, xf
         for axis, k, eqn in (("roll", 13, 58), ("pitch", 14, 59)):
             self.eq(self.x(k), act_sum[axis] + frame_sum[axis], f"eq{eqn}",
                     f"eq. {eqn}: total {axis} inertia")
             self.bound(self.x(k), 0, self.model.bounds(act_sum[axis])[1]
                        + self.model.bounds(frame_sum[axis])[1])
+
+    def _arm_inertia_shares(
+        self, axis: str, k: int, d2k: Var, hi_d2: float, eqs: tuple[int, ...],
+        u_all: list[Var], v_all: list[Var],
+    ) -> tuple[LinExpr, LinExpr]:
+        """The compact layout's eqs. 46–47 / 49–50 and 52–53 / 55–56 for arm k.
+
+        The actuator mass of a pair is additive, m_p + m_m, so with u_pk = δ_p·d²_k and
+        v_mk = δ_m·d²_k (rule 1 each) the actuator inertia of the arm is
+        Σ_p m_p u_pk + Σ_m m_m v_mk and its frame inertia Σ_p (L_f(D_p) m_F / 3) u_pk:
+        at every boolean point with one propeller and one motor selected these are the
+        consistent layout's Σ_pm (m_p + m_m)·(δ_p ∧ δ_m)·d²_k and Σ_p L_f m_F/3·δ_p·d²_k.
+
+        Returns the arm's actuator and frame inertia as expressions [kg·cm²].
+        """
+        P, M = self.block("prop_select"), self.block("motor_select")
+        unit, mF = KG_CM2_PER_KG_M2, self.a.frame_mass_per_length_kg_m
+        nP, nM = len(self.props), len(self.motors)
+        us, vs = u_all[k * nP:(k + 1) * nP], v_all[k * nM:(k + 1) * nM]
+        for cols, sel, comps, tag, what in ((us, P, self.props, "p", "propeller"),
+                                            (vs, M, self.motors, "m", "motor")):
+            for col, c in zip(cols, comps, strict=True):
+                self.bound(col, 0, hi_d2)
+                rules.product(
+                    self.model, col, sel[c.number - 1], d2k,
+                    label=f"eq{eqs[1]}[{axis}{k + 1}{tag}{c.number}]",
+                    provenance=f"eqs. {eqs[1]}–{eqs[1] + 1}"
+                    + (f", {eqs[3]}–{eqs[3] + 1}" if tag == "p" else "")
+                    + f" (compact layout): {axis} distance² of arm {k + 1} if {what} "
+                    f"{c.number} is selected",
+                )
+        act = unit * (LinExpr.sum(p.mass_kg * u for p, u in zip(self.props, us, strict=True))
+                      + LinExpr.sum(m.mass_kg * v for m, v in zip(self.motors, vs, strict=True)))
+        frame = unit * LinExpr.sum(L * mF / 3.0 * u
+                                   for L, u in zip(self.arm_lengths, us, strict=True))
+        return act, frame

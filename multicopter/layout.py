@@ -1,6 +1,6 @@
 """The index layout of the state vector x = [δ₁ … δ_{i₃}, x₁ … x_{j₁₂}]ᵀ (eq. 11, Tables 2–4).
 
-Two layouts:
+Three layouts:
 
 ``paper``
     Table 4 exactly: the block boundaries i₁ … i₃, j₁ … j₁₂ as printed, so the
@@ -13,6 +13,16 @@ Two layouts:
 
 ``consistent``
     Every block sized by the equations that use it; nothing unused.
+
+``compact``
+    Our reformulation, not the paper's: as ``consistent``, but the blocks whose
+    size is a product of catalog sizes are replaced by smaller ones with their
+    own keys. The time constants take one column per (propeller, motor) pair
+    instead of one per triple (eqs. 32–40), and the actuator and frame
+    inertias one column per propeller and per motor for each arm and axis
+    instead of one per (propeller, motor) pair (eqs. 46–57). The model then
+    grows with P·M instead of P·M·B; it has the same optimum (see each
+    block's description and ``reference/ERRATA.md``, "Compact layout").
 
 Every column is named as in the paper (``delta12``, ``x49``) and described in
 Table 2/3 words. Indices here are the paper's 1-based numbers within the δ
@@ -29,6 +39,14 @@ from .data import reference_path
 from .errors import UserInputError
 
 TABLE4_INDEX_NAMES = ("i1", "i2", "i3") + tuple(f"j{k}" for k in range(1, 13))
+
+LAYOUTS: dict[str, str] = {
+    "paper": "Table 4's index map (only for the paper's 4x3x4 catalog)",
+    "consistent": "every block sized by its equations",
+    "compact": "our reformulation, same optimum: time constants per (propeller, motor) pair "
+               "and inertias per component and arm, so the model grows with P·M, not P·M·B",
+}
+"""The layouts :func:`multicopter.formulation.layout_for` builds, with a line of help each."""
 
 PAPER_COUNTS = {4: 1795, 6: 2444, 8: 3091}
 """Total column counts stated in the paper's text (section 3)."""
@@ -121,7 +139,7 @@ class Sizes:
 class Layout:
     """A complete index map: the blocks of δ's and x's and the Table 4 indices.
 
-    Build with :func:`paper_layout` or :func:`consistent_layout`.
+    Build with :func:`paper_layout`, :func:`consistent_layout` or :func:`compact_layout`.
     """
 
     name: str
@@ -306,24 +324,91 @@ def _needed(s: Sizes) -> dict[str, int]:
 
 
 def _table4_indices(layout: Layout) -> dict[str, int]:
-    return {idx: layout.blocks[key].last for idx, key, *_ in _VARIABLE_BLOCKS}
+    # The compact layout has no j5…j8 blocks (its inertia blocks have other meanings).
+    return {idx: layout.blocks[key].last for idx, key, *_ in _VARIABLE_BLOCKS
+            if key in layout.blocks}
+
+
+def _sized_by_equations(
+    name: str,
+    sizes: Sizes,
+    replacements: dict[str, list[tuple[str, str, int, str, str]]] | None = None,
+) -> Layout:
+    """Every block sized by its equations; ``replacements`` maps a block key to the blocks
+    (key, kind, size, description, equations) laid out in its place ([] drops it)."""
+    _check_sizes(sizes)
+    replacements = replacements or {}
+    fixed_d, fixed_x = _fixed_blocks(sizes)
+    needed = _needed(sizes)
+    var = {key: (kind, d, e) for _, key, kind, d, e in _VARIABLE_BLOCKS}
+    blocks = list(fixed_d)
+    blocks += [(key, var[key][0], needed[key], *var[key][1:])
+               for key in ("n3_regions", "roll_regions", "pitch_regions")]
+    blocks += fixed_x
+    blocks += [(key, kind, needed[key], d, e) for _, key, kind, d, e in _VARIABLE_BLOCKS[3:]]
+    entries = []
+    for key, kind, n, d, e in blocks:
+        for k, kd, size, desc, eqs in replacements.get(key, [(key, kind, n, d, e)]):
+            entries.append((k, kd, size, size, size, desc, eqs, ""))
+    counts = {"n3": sizes.n3_regions, "roll": sizes.arm_regions, "pitch": sizes.arm_regions}
+    return _assemble(name, sizes, entries, counts)
 
 
 def consistent_layout(sizes: Sizes) -> Layout:
     """Every block sized by the equations that use it; nothing unused."""
-    _check_sizes(sizes)
-    fixed_d, fixed_x = _fixed_blocks(sizes)
-    needed = _needed(sizes)
-    entries = [(k, kind, n, n, n, d, e, "") for k, kind, n, d, e in fixed_d]
-    var = {key: (kind, d, e) for _, key, kind, d, e in _VARIABLE_BLOCKS}
-    for key in ("n3_regions", "roll_regions", "pitch_regions"):
-        kind, d, e = var[key]
-        entries.append((key, kind, needed[key], needed[key], needed[key], d, e, ""))
-    entries += [(k, kind, n, n, n, d, e, "") for k, kind, n, d, e in fixed_x]
-    for _, key, kind, d, e in _VARIABLE_BLOCKS[3:]:
-        entries.append((key, kind, needed[key], needed[key], needed[key], d, e, ""))
-    counts = {"n3": sizes.n3_regions, "roll": sizes.arm_regions, "pitch": sizes.arm_regions}
-    return _assemble("consistent", sizes, entries, counts)
+    return _sized_by_equations("consistent", sizes)
+
+
+COMPACT_TIME_CONSTANT = (
+    "time_constant_pm", "x",
+    "time constants per (propeller, motor), (δ_p ∧ δ_m)·Σ_b τ_pmb δ_b [ms]; replaces the "
+    "per-triple set of eqs. 32–39",
+    "eqs. 32–40",
+)
+"""The compact layout's time-constant block: (key, kind, description, equations)."""
+
+
+def _compact_inertia_blocks(s: Sizes) -> list[tuple[str, str, int, str, str]]:
+    """The compact layout's inertia blocks, in place of j5…j8: (key, kind, size, desc, eqs).
+
+    Per arm k and axis: u_pk = δ_p·d²_k and v_mk = δ_m·d²_k; the arm's actuator inertia is
+    Σ_p m_p u_pk + Σ_m m_m v_mk and its frame inertia Σ_p (L_f(D_p) m_F / 3)·u_pk.
+    """
+    P, M, arms = s.n_propellers, s.n_motors, s.n_arms
+    out = []
+    for axis, act, frame in (("roll", (46, 48), (52, 54)), ("pitch", (49, 51), (55, 57))):
+        out += [
+            (f"{axis}_prop_dist2", "x", P * arms,
+             f"δ_p·d²_k per (arm, propeller), {axis} [m²]; with δ_m·d²_k replaces the "
+             f"products of eqs. {act[0]}–{act[0] + 1} and {frame[0]}–{frame[0] + 1}",
+             f"eqs. {act[0]}–{act[1]}, {frame[0]}–{frame[1]}"),
+            (f"{axis}_motor_dist2", "x", M * arms,
+             f"δ_m·d²_k per (arm, motor), {axis} [m²]; with δ_p·d²_k replaces the "
+             f"products of eqs. {act[0]}–{act[0] + 1}",
+             f"eqs. {act[0]}–{act[1]}"),
+        ]
+    return out
+
+
+def compact_layout(sizes: Sizes) -> Layout:
+    """The consistent layout with the time-constant and inertia blocks of the compact model.
+
+    The time constants take P·M columns (``time_constant_pm``) instead of P·M·B, and
+    the actuator and frame inertias (P + M)·N_a/2 columns per axis (``roll_prop_dist2``,
+    ``roll_motor_dist2``, ``pitch_prop_dist2``, ``pitch_motor_dist2``) instead of
+    (P·M + P)·N_a/2; every other block is the consistent layout's, in its order, and each
+    replacement stands where the block it replaces stood.
+    """
+    key, kind, desc, eqs = COMPACT_TIME_CONSTANT
+    pm = sizes.n_propellers * sizes.n_motors
+    replacements = {
+        "time_constant": [(key, kind, pm, desc, eqs)],
+        "act_roll_inertia": _compact_inertia_blocks(sizes),
+        "act_pitch_inertia": [],
+        "frame_roll_inertia": [],
+        "frame_pitch_inertia": [],
+    }
+    return _sized_by_equations("compact", sizes, replacements)
 
 
 def load_table4() -> dict[int, dict[str, int]]:

@@ -20,6 +20,7 @@ from ..assumptions import load_assumptions
 from ..catalog import load_catalog
 from ..errors import UserInputError
 from ..formulation import OBJECTIVES, TEST_CASES, Spec
+from ..layout import LAYOUTS
 from ..optimize import SOLVERS, DesignResult, solve_design
 
 HELP = "choose the best propeller, motor and battery for an objective"
@@ -33,10 +34,9 @@ def add_design_arguments(parser: argparse.ArgumentParser, *, several_actuators: 
     parser.add_argument("--catalog", metavar="DIR",
                         help="folder with propellers.csv, motors.csv, batteries.csv "
                         "(default: the paper's Tables 5-7)")
-    parser.add_argument("--layout", choices=("paper", "consistent"), default=None,
-                        help="paper: Table 4's index map (only for the paper's 4x3x4 catalog); "
-                        "consistent: every block sized by its equations. Default: paper for the "
-                        "paper's catalog, consistent otherwise")
+    parser.add_argument("--layout", choices=list(LAYOUTS), default=None,
+                        help="; ".join(f"{k}: {v}" for k, v in LAYOUTS.items())
+                        + ". Default: paper for the paper's catalog, consistent otherwise")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -15,6 +15,7 @@ import time
 
 from ..assumptions import load_assumptions
 from ..catalog import load_catalog
+from ..layout import LAYOUTS
 from ..optimize import SOLVERS
 from ..reproduce import compare_designs, format_design_tables, format_table4, table4_rows
 
@@ -27,9 +28,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--solver", choices=SOLVERS, default="bnb",
                         help="bnb: our branch-and-bound (default); oracle: scipy.optimize.milp; "
                         "enumerate: exact nonlinear evaluation of every design")
-    parser.add_argument("--layout", choices=("paper", "consistent"), default="paper",
-                        help="paper: Table 4's index map (default); consistent: blocks sized "
-                        "by the equations")
+    parser.add_argument("--layout", choices=list(LAYOUTS), default="paper",
+                        help="; ".join(f"{k}: {v}" for k, v in LAYOUTS.items())
+                        + " (default: paper)")
     parser.add_argument("--figures", metavar="DIR",
                         help="also write Figures 8-10 (simulated thrust responses) as PNG here")
     parser.add_argument("--no-validation", action="store_true",
