@@ -164,8 +164,7 @@ class LPBackend(Protocol):
     def add_rows(self, rows: sp.csr_matrix, lower: np.ndarray, upper: np.ndarray) -> None:
         """Append rows ``lower <= rows·x <= upper`` (valid cuts) for every later solve.
 
-        Earlier ``warm`` tokens may then be ignored (the backend continues from its current
-        basis instead).
+        Earlier ``warm`` tokens stay usable: the new rows enter with their slack basic.
         """
         ...
 
@@ -328,6 +327,7 @@ class HighsBackend:
         self._upper = np.array(data.col_upper, dtype=float)
         self._cost = np.array(data.cost, dtype=float)
         self._current_warm: Any = None
+        self._fitted_cache: tuple[Any, int, Any] | None = None
         self._time_limit_set = math.inf
         ms = highspy.HighsModelStatus
         self._status_map = {
@@ -364,11 +364,8 @@ class HighsBackend:
         if dc.size:
             h.changeColsCost(int(dc.size), dc.astype(np.int32), want_cost[dc])
             self._cost[dc] = want_cost[dc]
-        if (warm is not None and warm is not self._current_warm
-                and len(warm.row_status) == self.data.m):
-            # A basis saved before cuts were added is not restored: padding it costs more
-            # than the dual simplex saves from it.
-            h.setBasis(warm)
+        if warm is not None and warm is not self._current_warm:
+            h.setBasis(self._fitted(warm))
         # HiGHS's time_limit counts the object's whole run time, not this call's.
         tl = math.inf if time_limit is None else h.getRunTime() + max(float(time_limit), 1e-3)
         if tl != self._time_limit_set:
@@ -423,6 +420,25 @@ class HighsBackend:
             rows.data.astype(float),
         )
         self.data = _appended(self.data, rows, lower, upper)
+
+    def _fitted(self, basis: Any) -> Any:
+        """A basis saved before rows were added, with the new rows' slacks basic.
+
+        The siblings of a node restore the same parent basis: the last padded one is
+        kept, since padding goes through Python lists of every column and row status.
+        """
+        missing = self.data.m - len(basis.row_status)
+        if missing <= 0:
+            return basis
+        cached = self._fitted_cache
+        if cached is not None and cached[0] is basis and cached[1] == self.data.m:
+            return cached[2]
+        fitted = self._hs.HighsBasis()
+        fitted.col_status = basis.col_status
+        fitted.row_status = basis.row_status + [self._hs.HighsBasisStatus.kBasic] * missing
+        fitted.valid = True
+        self._fitted_cache = (basis, self.data.m, fitted)
+        return fitted
 
 #: LP backends by name (the ``backend`` option of the branch-and-bound).
 BACKENDS: dict[str, Callable[[LPData], LPBackend]] = {
