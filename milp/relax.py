@@ -280,6 +280,13 @@ def _stdout_silenced() -> Any:
         os.close(saved)
 
 
+#: The highspy backend's dual feasibility tolerance (see HighsBackend.__init__).
+DUAL_FEASIBILITY_TOLERANCE = 1e-9
+#: A warm basis is dropped for a cold, presolved solve when the node fixes more of its basic
+#: columns than this share of columns + rows (the paper's flight-time models: 25 % faster).
+COLD_START_SHARE = 0.02
+
+
 class HighsBackend:
     """One persistent ``highspy.Highs`` object per model, warm-started.
 
@@ -287,7 +294,9 @@ class HighsBackend:
     current ones, restores the basis given as ``warm`` (the parent node's) if
     it is not the one the object already holds, and re-runs the simplex
     (dual simplex after bound changes), so a child node typically costs a
-    handful of pivots instead of a solve from scratch. ``highspy`` is
+    handful of pivots instead of a solve from scratch. When the node fixes many of the
+    warm basis's basic columns (more than :data:`COLD_START_SHARE` of columns + rows) it
+    is solved cold instead, through HiGHS's presolve. ``highspy`` is
     imported lazily: it is a dev dependency.
     """
 
@@ -305,6 +314,10 @@ class HighsBackend:
         with _stdout_silenced():
             h = highspy.Highs()
         h.setOptionValue("output_flag", False)
+        # With big-M rows (coefficients to 10⁶) HiGHS's default 1e-7 let a warm-started dual
+        # simplex stop 0.16 % above the LP optimum (a paper model, flight time), which
+        # would be an invalid node bound; 1e-9 costs no measurable time there.
+        h.setOptionValue("dual_feasibility_tolerance", DUAL_FEASIBILITY_TOLERANCE)
         lp = highspy.HighsLp()
         lp.num_col_ = data.n
         lp.num_row_ = data.m
@@ -353,6 +366,17 @@ class HighsBackend:
             h.clearSolver()  # a cold solve, no presolve
             h.setOptionValue("presolve", "off")
         changed = np.flatnonzero((lower != self._lower) | (upper != self._upper))
+        if warm is not None and warm is not self._current_warm:
+            # Each basic column that this box fixes costs the dual simplex about one pivot
+            # from the warm basis; a node that fixes many (a component chosen, hundreds of
+            # region booleans with it) is solved faster cold, by HiGHS's presolve, which
+            # removes the fixed columns first.
+            basic = np.array(warm.col_status) == self._hs.HighsBasisStatus.kBasic
+            stale = int(np.count_nonzero(basic & (lower == upper)))
+            if stale > COLD_START_SHARE * (self.data.n + self.data.m):
+                h.clearSolver()
+                warm = None
+                self._current_warm = None
         if changed.size:
             h.changeColsBounds(
                 int(changed.size), changed.astype(np.int32), lower[changed], upper[changed]
@@ -397,7 +421,6 @@ class HighsBackend:
         sol = h.getSolution()
         x = np.asarray(sol.col_value, dtype=float)
         basis = h.getBasis()
-
         self._current_warm = basis
         return LPResult(
             "optimal",
