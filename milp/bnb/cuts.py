@@ -76,12 +76,13 @@ def _knapsacks(problem: Problem) -> list[_Knapsack]:
     is_int[problem.int_idx] = True
     binary = is_int & (lower == 0.0) & (upper == 1.0)
     out = []
-    for i in range(A.shape[0]):
+    # Only rows with two or more binaries can give a cover (most big-M rows have one).
+    rows = np.repeat(np.arange(A.shape[0]), np.diff(A.indptr))
+    per_row = np.bincount(rows, weights=binary[A.indices], minlength=A.shape[0])
+    for i in np.flatnonzero(per_row >= 2).tolist():
         s, e = A.indptr[i], A.indptr[i + 1]
         cols, vals = A.indices[s:e], A.data[s:e]
         is_bin = binary[cols]
-        if is_bin.sum() < 2:
-            continue
         for sign, rhs in ((1.0, d.row_upper[i]), (-1.0, -d.row_lower[i])):
             if not math.isfinite(rhs):
                 continue
