@@ -340,7 +340,6 @@ class HighsBackend:
         self._upper = np.array(data.col_upper, dtype=float)
         self._cost = np.array(data.cost, dtype=float)
         self._current_warm: Any = None
-        self._fitted_cache: tuple[Any, int, Any] | None = None
         self._time_limit_set = math.inf
         ms = highspy.HighsModelStatus
         self._status_map = {
@@ -371,8 +370,7 @@ class HighsBackend:
             # from the warm basis; a node that fixes many (a component chosen, hundreds of
             # region booleans with it) is solved faster cold, by HiGHS's presolve, which
             # removes the fixed columns first.
-            basic = np.array(warm.col_status) == self._hs.HighsBasisStatus.kBasic
-            stale = int(np.count_nonzero(basic & (lower == upper)))
+            stale = int(np.count_nonzero(warm.basic_columns(self._hs) & (lower == upper)))
             if stale > COLD_START_SHARE * (self.data.n + self.data.m):
                 h.clearSolver()
                 warm = None
@@ -420,14 +418,14 @@ class HighsBackend:
             return LPResult(status, iterations=iters)
         sol = h.getSolution()
         x = np.asarray(sol.col_value, dtype=float)
-        basis = h.getBasis()
-        self._current_warm = basis
+        token = _HighsWarm(h.getBasis(), self.data.m)
+        self._current_warm = token
         return LPResult(
             "optimal",
             x,
             float(want_cost @ x),
             np.asarray(sol.col_dual, dtype=float),
-            basis,
+            token,
             iters,
         )
 
@@ -444,24 +442,40 @@ class HighsBackend:
         )
         self.data = _appended(self.data, rows, lower, upper)
 
-    def _fitted(self, basis: Any) -> Any:
-        """A basis saved before rows were added, with the new rows' slacks basic.
-
-        The siblings of a node restore the same parent basis: the last padded one is
-        kept, since padding goes through Python lists of every column and row status.
-        """
-        missing = self.data.m - len(basis.row_status)
+    def _fitted(self, warm: _HighsWarm) -> Any:
+        """The token's basis; one saved before rows were added gets the new rows' slacks
+        basic (made once per token: it goes through Python lists of every status)."""
+        missing = self.data.m - warm.rows
         if missing <= 0:
-            return basis
-        cached = self._fitted_cache
-        if cached is not None and cached[0] is basis and cached[1] == self.data.m:
-            return cached[2]
-        fitted = self._hs.HighsBasis()
-        fitted.col_status = basis.col_status
-        fitted.row_status = basis.row_status + [self._hs.HighsBasisStatus.kBasic] * missing
-        fitted.valid = True
-        self._fitted_cache = (basis, self.data.m, fitted)
-        return fitted
+            return warm.basis
+        if warm.padded is None or warm.padded[0] != self.data.m:
+            fitted = self._hs.HighsBasis()
+            fitted.col_status = warm.basis.col_status
+            fitted.row_status = (warm.basis.row_status
+                                 + [self._hs.HighsBasisStatus.kBasic] * missing)
+            fitted.valid = True
+            warm.padded = (self.data.m, fitted)
+        return warm.padded[1]
+
+
+class _HighsWarm:
+    """The highspy backend's warm token: a basis, the number of rows it was made for, and
+    (computed on first use) which columns it holds basic."""
+
+    __slots__ = ("basis", "rows", "padded", "_basic")
+
+    def __init__(self, basis: Any, rows: int):
+        self.basis = basis
+        self.rows = rows
+        self.padded: tuple[int, Any] | None = None
+        self._basic: np.ndarray | None = None
+
+    def basic_columns(self, highspy: Any) -> np.ndarray:
+        """A boolean mask of the basic columns."""
+        if self._basic is None:
+            self._basic = np.array(self.basis.col_status) == highspy.HighsBasisStatus.kBasic
+        return self._basic
+
 
 #: LP backends by name (the ``backend`` option of the branch-and-bound).
 BACKENDS: dict[str, Callable[[LPData], LPBackend]] = {
