@@ -53,7 +53,7 @@ def median_time(fn, repeat: int):
     return statistics.median(times), result
 
 
-def assembly(repeat: int) -> list[list[object]]:
+def assembly(repeat: int, when: str = "") -> list[list[object]]:
     """Build time of the N_a = 8 paper model beside HiGHS reading it from MPS."""
     import highspy
 
@@ -72,7 +72,8 @@ def assembly(repeat: int) -> list[list[object]]:
 
         peer, _ = median_time(read, repeat)
     mf = form.model.matrix()
-    return [["build paper model, N_a = 8", f"{mf.n} x {mf.m}", f"{ours * 1e3:.1f} ms",
+    what = "build paper model, N_a = 8" + (f" ({when})" if when else "")
+    return [[what, f"{mf.n} x {mf.m}", f"{ours * 1e3:.1f} ms",
              f"{peer * 1e3:.1f} ms (HiGHS readModel of its MPS)", f"{ours / peer:.2f}"]]
 
 
@@ -83,6 +84,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--format", default="github", help="tabulate table format")
     args = ap.parse_args(argv)
     cat, a = paper_catalog(), paper_assumptions()
+    # Assembly first, as a command builds its model (`multicopter optimize`, `export`): in a
+    # young process. After the 42 solves the same build is measured again: a heap that has
+    # held many models makes allocation slower (both are printed).
+    build_rows = assembly(max(args.repeat, 7), "fresh process")
     rows, ratios = [], []
     for name, spec in specs(args.quick):
         form = build(cat, a, spec)
@@ -100,7 +105,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"\nmedian ratio {statistics.median(ratios):.2f}, worst {max(ratios):.2f}, "
           f"best {min(ratios):.2f} over {len(ratios)} models ({args.repeat} repetitions each)")
     print()
-    print(tabulate(assembly(max(args.repeat, 7)),
+    build_rows += assembly(max(args.repeat, 7), "after the solves")
+    print(tabulate(build_rows,
                    headers=["what", "size", "ours", "peer", "ours / peer"],
                    tablefmt=args.format))
     return 0

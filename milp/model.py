@@ -750,10 +750,10 @@ class Model:
         # Plain-Python checks: C builtins over the flattened lists, as fast as numpy for
         # thousands of rows and much faster for the two rows of a single rule.
         if 0.0 in chain.from_iterable(clean_vals):  # zero coefficients stay out of their rows
-            for r, vs in enumerate(clean_vals):
-                if 0.0 in vs:
-                    clean_cols[r] = [j for j, a in zip(clean_cols[r], vs, strict=True) if a != 0.0]
-                    clean_vals[r] = [a for a in vs if a != 0.0]
+            for r in [r for r, vs in enumerate(clean_vals) if 0.0 in vs]:
+                vs = clean_vals[r]
+                clean_cols[r] = [j for j, a in zip(clean_cols[r], vs, strict=True) if a != 0.0]
+                clean_vals[r] = [a for a in vs if a != 0.0]
         flat_cols = list(chain.from_iterable(clean_cols))
         if flat_cols and (min(flat_cols) < 0 or max(flat_cols) >= n):
             bad = next(lab for lab, cs in zip(labels, clean_cols, strict=True)
@@ -776,7 +776,8 @@ class Model:
         self._row_lower.extend(lo_list)
         self._row_upper.extend(hi_list)
         self._row_prov.extend(provenances)
-        self._row_meta.extend(m if m is not None else {} for m in metas)
+        self._row_meta.extend(metas if None not in metas else
+                              [m if m is not None else {} for m in metas])
         self._row_position.extend(positions)
         self._cache = None
         return list(range(first, first + k))

@@ -93,7 +93,7 @@ EPS_RELATIVE = 1e-5
 EPS_ABSOLUTE = 1e-6
 
 
-@dataclass
+@dataclass(slots=True)
 class RuleRows:
     """What one rule wrote into a model, for audits and ``explain``.
 
@@ -314,16 +314,12 @@ def _write_columns(
               {"rule": rule, "row": "", **meta}, n)
              for rule, label, prov, meta, n in zip(rules, labels, provenances, metas, counts,
                                                    strict=True)]
-    positions = [(k, f"{k} of {n}") for n in range(max(counts, default=0) + 1)
-                 for k in range(1, n + 1)]
-    start = {n: n * (n - 1) // 2 for n in set(counts)}
-    row_labels, provs, row_metas, row_positions = [], [], [], []
-    for _, label, head, meta, n in spans:
-        for k, pos in positions[start[n]:start[n] + n]:
-            row_labels.append(f"{label}.r{k}")
-            provs.append(head + pos)
-            row_positions.append(pos)
-        row_metas += [meta] * n  # shared by the item's rows; add_rows keeps each "row"
+    where = {n: [f"{k} of {n}" for k in range(1, n + 1)] for n in set(counts)}
+    row_labels = [f"{label}.r{k}" for _, label, _, _, n in spans for k in range(1, n + 1)]
+    provs = [head + pos for _, _, head, _, n in spans for pos in where[n]]
+    row_positions = [pos for *_, n in spans for pos in where[n]]
+    # one meta dict shared by an item's rows; add_rows keeps each row's own "row" entry
+    row_metas = [meta for _, _, _, meta, n in spans for _ in range(n)]
     if len(cols) != len(row_labels):
         raise ModelError(f"internal: {len(cols)} rows for {len(row_labels)} labels")
     first = model.add_rows(cols, vals, lower, upper, labels=row_labels, provenances=provs,
