@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from pathlib import Path
 
 from tabulate import tabulate
 
@@ -119,6 +120,7 @@ def plot(rows: list[dict], path: str, time_limit: float) -> None:
                  f"(hollow: stopped at the {time_limit:g} s limit)", fontsize=9)
     ax.legend(fontsize=8)
     fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)
     print(f"plot written to {path}", file=sys.stderr)
 
