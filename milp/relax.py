@@ -551,6 +551,12 @@ class Separator(Protocol):
         """Told after the re-solve whether the rows raised the LP bound."""
         ...
 
+    def pre_separate(
+        self, lower: np.ndarray, upper: np.ndarray
+    ) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray] | None:
+        """Rows to add before solving over this (propagated) box, or None."""
+        ...
+
 
 class LPRelaxation:
     """The LP relaxation of a node: one backend call, or a few with a separator.
@@ -572,8 +578,18 @@ class LPRelaxation:
         *,
         warm: Any = None,
         time_limit: float | None = None,
+        box: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> Relaxed:
-        """Solve the node's LP; the bound is the LP optimum."""
+        """Solve the node's LP; the bound is the LP optimum.
+
+        ``box`` (the node's propagated bounds, continuous columns included) lets the
+        separator add the rows it already knows the LP point will need before the solve.
+        """
+        if self.separator is not None and box is not None:
+            cut = self.separator.pre_separate(*box)
+            if cut is not None:
+                self.backend.add_rows(*cut)
+                self.cuts_added += cut[0].shape[0]
         r = self.backend.solve(lower, upper, warm=warm, time_limit=time_limit)
         solves = 1
         for _ in range(SEPARATION_ROUNDS if self.separator is not None else 0):
@@ -725,8 +741,9 @@ class QPRelaxation:
         *,
         warm: Any = None,
         time_limit: float | None = None,
+        box: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> Relaxed:
-        """Solve the node's QP approximately and bound it safely."""
+        """Solve the node's QP approximately and bound it safely (``box`` is not used)."""
         if not self._unbounded_checked:
             # Checked at the first (root) call only: children have smaller boxes.
             self._unbounded_checked = True

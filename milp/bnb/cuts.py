@@ -231,6 +231,9 @@ def _with_rows(
 #: An approximation whose secant cuts have not raised the LP bound this many times in a
 #: row is no longer separated.
 SECANT_PATIENCE = 8
+#: A node whose bounds leave x at most this many regions of an approximation gets their
+#: secants before its LP (SecantCuts.pre_separate).
+PRESEPARATE_PIECES = 3
 
 
 class SecantCuts:
@@ -252,12 +255,14 @@ class SecantCuts:
         self.n = problem.n
         self.tol = feas_tol
         self.pieces = []
+        self.breakpoints: list[np.ndarray] = []
         for st in getattr(problem.model, "structures", []):
             if (st.get("kind") != "piecewise-linear" or not st.get("secant_cuts")
                     or st.get("shape") not in ("convex", "concave")):
                 continue
             self.pieces.append((int(st["x"]), int(st["y"]), np.asarray(st["slopes"], float),
                                 np.asarray(st["intercepts"], float), st["shape"] == "convex"))
+            self.breakpoints.append(np.asarray(st["breakpoints_x"], float))
         self.added: set[tuple[int, int]] = set()
         # Consecutive separations of each approximation that did not raise the LP bound;
         # at SECANT_PATIENCE the approximation is no longer separated (the objective does
@@ -276,7 +281,7 @@ class SecantCuts:
 
     def separate(self, x: np.ndarray) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray] | None:
         """The most violated piece of each approximation at x, if violated and new."""
-        idx, val, lo, hi = [], [], [], []
+        chosen = []
         self._last = []
         for s_id, (xj, yj, a, k, convex) in enumerate(self.pieces):
             if self.futile[s_id] >= SECANT_PATIENCE:
@@ -286,14 +291,43 @@ class SecantCuts:
             gap = (on_x[i] - x[yj]) if convex else (x[yj] - on_x[i])
             if gap <= self.tol * max(1.0, abs(on_x[i])) or (s_id, i) in self.added:
                 continue
-            self.added.add((s_id, i))
             self._last.append(s_id)
+            chosen.append((s_id, i))
+        return self._rows(chosen)
+
+    def pre_separate(
+        self, lower: np.ndarray, upper: np.ndarray
+    ) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray] | None:
+        """Before a node's LP: the new pieces of each approximation whose x is confined, by
+        the node's (propagated) bounds, to at most PRESEPARATE_PIECES regions.
+
+        The LP point will lie on one of them; cutting with them before the solve saves the
+        re-solve that separating after it would cost.
+        """
+        chosen = []
+        for s_id, bx in enumerate(self.breakpoints):
+            if self.futile[s_id] >= SECANT_PATIENCE:
+                continue
+            xj = self.pieces[s_id][0]
+            inside = np.flatnonzero((bx[1:] > lower[xj]) & (bx[:-1] < upper[xj]))
+            if 0 < inside.size <= PRESEPARATE_PIECES:
+                chosen += [(s_id, int(i)) for i in inside if (s_id, int(i)) not in self.added]
+        return self._rows(chosen)
+
+    def _rows(
+        self, chosen: list[tuple[int, int]]
+    ) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray] | None:
+        """The rows of the pieces ``(approximation, piece)``; each is marked added."""
+        if not chosen:
+            return None
+        idx, val, lo, hi = [], [], [], []
+        for s_id, i in chosen:
+            xj, yj, a, k, convex = self.pieces[s_id]
+            self.added.add((s_id, i))
             idx.append([yj, xj])
             val.append([1.0, -float(a[i])])
             lo.append(float(k[i]) if convex else -np.inf)
             hi.append(np.inf if convex else float(k[i]))
-        if not idx:
-            return None
         rows = sp.csr_matrix((np.concatenate(val), np.concatenate(idx),
                               np.arange(0, 2 * len(idx) + 1, 2)), shape=(len(idx), self.n))
         return rows, np.asarray(lo), np.asarray(hi)

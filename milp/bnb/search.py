@@ -312,7 +312,8 @@ class Search:
                 self._add_changes(node, pr.cols, pr.lower[pr.cols], pr.upper[pr.cols])
                 lower, upper = pr.lower, pr.upper
                 self.stats["propagation_fixings"] += int(pr.cols.size)
-        rel = self.relax.solve(lower, upper, warm=node.warm, time_limit=self.time_left())
+        rel = self.relax.solve(lower, upper, warm=node.warm, time_limit=self.time_left(),
+                               box=box)
         self.lp_solves += rel.lp_solves
         if rel.status == "infeasible" and node.id == 0:
             rel = self.relax.recheck(lower, upper, time_limit=self.time_left())

@@ -619,3 +619,22 @@ def test_lp_backends_add_rows_and_keep_old_warm_starts(backend):
     lp.add_rows(sp.csr_matrix(np.array([[0.0, 1.0]])), np.array([-np.inf]), np.array([2.0]))
     again = lp.solve(data.col_lower, data.col_upper, warm=first.warm)
     assert again.status == "optimal" and again.objective == pytest.approx(-6.0)  # x = (2, 2)
+
+
+def test_secant_pre_separation_gives_the_pieces_a_narrow_box_leaves():
+    from milp.bnb.cuts import SecantCuts
+
+    m, pwl = convex_pwl_model(1)
+    p = build_problem(m, 1e-6)
+    sep = SecantCuts(p, 1e-7)
+    lo, hi = p.lower.copy(), p.upper.copy()
+    assert sep.pre_separate(lo, hi) is None  # x free over all 12 regions: nothing yet
+    bx = pwl.breakpoints_x
+    lo[pwl.x.index], hi[pwl.x.index] = bx[4] + 1e-3, bx[5] + 1e-3  # regions 5 and 6
+    rows, rl, ru = sep.pre_separate(lo, hi)
+    assert rows.shape[0] == 2 and np.all(np.isinf(ru))
+    for xv in np.linspace(0.0, 10.0, 41):  # valid: every point of the approximation obeys them
+        pt = np.zeros(p.n)
+        pt[pwl.x.index], pt[pwl.y.index] = xv, pwl.value(xv)
+        assert np.all(rows @ pt >= rl - 1e-9)
+    assert sep.pre_separate(lo, hi) is None  # each piece once
