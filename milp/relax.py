@@ -50,7 +50,7 @@ import os
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import Any, ClassVar, Protocol
 
 import numpy as np
 import scipy.sparse as sp
@@ -430,6 +430,35 @@ class HighsBackend:
         )
 
 
+    def tableau(self) -> Tableau | None:
+        """The simplex tableau of the basis the object holds (after an optimal solve).
+
+        None when HiGHS has no factored basis to give (its status is not ``kOk``).
+        Used by the root's Gomory cuts (:mod:`milp.bnb.gomory`).
+        """
+        hs, h = self._hs, self._h
+        status, basic = h.getBasicVariables()
+        if status != hs.HighsStatus.kOk:
+            return None
+        basis = h.getBasis()
+        raw = np.array(list(basis.col_status) + list(basis.row_status))
+        status_of = np.full(raw.size, Tableau.OTHER, dtype=np.int8)
+        for highs_status, ours in ((hs.HighsBasisStatus.kLower, Tableau.AT_LOWER),
+                                   (hs.HighsBasisStatus.kUpper, Tableau.AT_UPPER),
+                                   (hs.HighsBasisStatus.kBasic, Tableau.BASIC)):
+            status_of[raw == highs_status] = ours
+        return Tableau(np.asarray(basic, dtype=np.int64), status_of, self._tableau_row)
+
+    def _tableau_row(self, position: int) -> np.ndarray | None:
+        """Row ``position`` of the tableau over columns and row activities (see Tableau)."""
+        ok = self._hs.HighsStatus.kOk
+        s1, over_columns = self._h.getReducedRow(int(position))
+        s2, inverse_row = self._h.getBasisInverseRow(int(position))
+        if s1 != ok or s2 != ok:
+            return None
+        # HiGHS's rows read A x − r = 0 for the row activities r, so B⁻¹[A −I]:
+        return np.concatenate([np.asarray(over_columns, float), -np.asarray(inverse_row, float)])
+
     def add_rows(self, rows: sp.csr_matrix, lower: np.ndarray, upper: np.ndarray) -> None:
         """Append rows (see :meth:`LPBackend.add_rows`); the held basis stays valid (HiGHS
         makes the new rows' slacks basic)."""
@@ -441,6 +470,22 @@ class HighsBackend:
             rows.data.astype(float),
         )
         self.data = _appended(self.data, rows, lower, upper)
+
+    def truncate_rows(self, rows: int, warm: Any = None) -> None:
+        """Delete every row after the first ``rows`` (cuts that did not pay), and hold the
+        basis of ``warm`` (a token made when the LP had exactly those rows) if given."""
+        extra = self.data.m - rows
+        if extra <= 0:
+            return
+        self._h.deleteRows(extra, np.arange(rows, self.data.m, dtype=np.int32))
+        d = self.data
+        self.data = dataclasses.replace(
+            d, A=d.A[:rows], row_lower=d.row_lower[:rows], row_upper=d.row_upper[:rows]
+        )
+        self._current_warm = None
+        if warm is not None and warm.rows == rows:
+            self._h.setBasis(warm.basis)
+            self._current_warm = warm
 
     def _fitted(self, warm: _HighsWarm) -> Any:
         """The token's basis; one saved before rows were added gets the new rows' slacks
@@ -456,6 +501,37 @@ class HighsBackend:
             fitted.valid = True
             warm.padded = (self.data.m, fitted)
         return warm.padded[1]
+
+
+@dataclass
+class Tableau:
+    """A simplex basis and its tableau rows, over the n columns and m row activities.
+
+    Variable ``j < n`` is column ``j``; variable ``n + i`` is the activity ``r_i = A_i x``
+    of row ``i`` (bounded by the row's bounds). ``row(p)`` is the tableau row of basis
+    position ``p``: a vector α over the n + m variables with ``α·(x, r) = 0`` for every
+    point with ``r = A x``; it is 0 at the other basic variables and, at its own, 1 for a
+    column (−1 for a row activity: HiGHS's logical variable of row i is −r_i).
+
+    Attributes
+    ----------
+    basic : numpy.ndarray
+        Per basis position, the basic variable: ``j >= 0`` a column, ``−1 − i`` row i.
+    status : numpy.ndarray
+        Per variable (n + m), one of AT_LOWER, AT_UPPER, BASIC, OTHER (free, or
+        nonbasic between its bounds).
+    row : callable
+        ``row(position) -> numpy.ndarray or None`` (None if the backend cannot give it).
+    """
+
+    AT_LOWER: ClassVar[int] = 0
+    AT_UPPER: ClassVar[int] = 1
+    BASIC: ClassVar[int] = 2
+    OTHER: ClassVar[int] = 3
+
+    basic: np.ndarray
+    status: np.ndarray
+    row: Callable[[int], np.ndarray | None]
 
 
 class _HighsWarm:

@@ -1,4 +1,5 @@
-"""Root cutting planes: extended knapsack cover inequalities.
+"""Root cutting planes (extended knapsack covers and Gomory mixed-integer cuts) and the
+secant cuts of convex piecewise-linear approximations.
 
 A row (or one side of it) read as ``Σ w_j y_j <= β`` over binary ``y`` with
 ``w > 0`` (binaries with a negative coefficient are complemented, ``y = 1 −
@@ -12,6 +13,10 @@ as heavy as any item of C, so it can only replace one. Each such cut holds for
 every integer-feasible point, so it is added for the whole tree. The
 separation is the usual greedy one (items by ``(1 − y*_j)/w_j``), made minimal;
 rounds repeat while cuts are violated and the root bound still moves.
+The same rounds read Gomory mixed-integer cuts off the root LP's tableau
+(:mod:`milp.bnb.gomory`). Those are dense: the ones slack at the root's last LP
+are dropped at the end, and bound propagation does not read the ones kept
+(they go last, beyond :attr:`Problem.propagated_rows`).
 The model itself is never changed: cuts live in the search's LP data only.
 """
 
@@ -26,7 +31,8 @@ from typing import Any
 import numpy as np
 import scipy.sparse as sp
 
-from ..relax import LPData, make_lp_backend
+from ..relax import BACKENDS, LPData, make_lp_backend
+from .gomory import gomory_cuts
 from .problem import Problem
 
 #: Separation rounds at the root.
@@ -35,6 +41,17 @@ MAX_ROUNDS = 20
 MIN_VIOLATION = 1e-4
 #: Stop when three rounds together move the root bound by less than this (relative).
 MIN_PROGRESS = 1e-5
+#: GMI cuts are separated in the first this many rounds only.
+GOMORY_ROUNDS = 10
+#: At most this many GMI source rows per round (the most fractional first).
+GOMORY_PER_ROUND = 100
+#: ... and in the first round, the trial that decides whether GMI cuts are separated at all.
+GOMORY_TRIAL = 10
+#: GMI separation stops after a round whose cuts raise the root bound by less than this
+#: (relative); if all of them together raised it by less, they are all dropped.
+GOMORY_MIN_GAIN = 1e-6
+#: A cut counts as binding at the root's last LP within this (relative) slack.
+BINDING_TOL = 1e-6
 
 
 @dataclass
@@ -65,6 +82,10 @@ class RootCuts:
     backend: Any = None
     """The LP backend of ``problem`` that solved the last root LP (None if none did):
     the search's root then starts from its basis instead of solving cold again."""
+    gomory: int = 0
+    """How many of ``cuts`` are GMI cuts (the rest are covers)."""
+    gomory_dropped: int = 0
+    """GMI cuts separated but dropped at the end, slack at the root's last LP."""
 
 
 def _knapsacks(problem: Problem) -> list[_Knapsack]:
@@ -139,37 +160,55 @@ def _separate(k: _Knapsack, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, floa
 
 
 def add_root_cuts(
-    problem: Problem, backend: str, deadline: float | None, int_tol: float
+    problem: Problem,
+    backend: str,
+    deadline: float | None,
+    int_tol: float,
+    gomory: bool = True,
 ) -> RootCuts:
-    """Run the cover-cut loop at the root; the problem with its cuts appended.
+    """Run the root cut loop; the problem with its cuts appended.
+
+    Each round solves the root LP (warm, from the previous round's basis) and
+    separates extended covers and, with ``gomory``, GMI cuts
+    (:mod:`milp.bnb.gomory`, from the first :data:`GOMORY_ROUNDS` rounds).
 
     Parameters
     ----------
     problem : Problem
         A linear problem (cuts are not used with a quadratic objective).
     backend : str
-        LP backend for the root solves.
+        LP backend for the root solves (GMI cuts need one with a ``tableau``).
     deadline : float or None
         ``time.perf_counter()`` value at which to stop.
     int_tol : float
         Integrality tolerance (an integral root needs no cuts).
+    gomory : bool
+        Whether to separate GMI cuts too.
     """
     sacks = _knapsacks(problem)
     data = problem.data
+    gomory = gomory and hasattr(BACKENDS.get(backend), "tableau")
+    is_int = np.zeros(problem.n, dtype=bool)
+    is_int[problem.int_idx] = True
     lps = 0
     first = last = math.nan
     history: list[float] = []
     added = 0
     rounds = 0
     seen: set[bytes] = set()
-    if not sacks:
+    if not sacks and not gomory:
         return RootCuts(problem, 0, 0, 0, first, last)
+    lp = make_lp_backend(backend, data)
     rows_idx, rows_val, rows_rhs = [], [], []
-    for _ in range(MAX_ROUNDS):
+    is_gomory: list[bool] = []
+    x_last = None  # the LP point over all rows added so far, once known
+    gomory_sent = False  # the last round added GMI cuts
+    trial = None  # before the first GMI round: (rows, basis token, cuts so far, LP point)
+    dropped_trial = 0
+    before_gomory = math.nan  # the root bound before the first GMI cuts
+    for round_no in range(MAX_ROUNDS):
         if deadline is not None and time.perf_counter() >= deadline:
             break
-        lp = make_lp_backend(backend, data)
-        lp_data = data
         r = lp.solve(problem.lower, problem.upper)
         lps += 1
         if r.status != "optimal":
@@ -177,17 +216,60 @@ def add_root_cuts(
         if math.isnan(first):
             first = r.objective
         last = r.objective
+        x_last = r.x
         history.append(last)
+        if gomory_sent and last - history[-2] <= GOMORY_MIN_GAIN * max(1.0, abs(last)):
+            gomory = False  # they no longer move the bound
+            if trial is not None:
+                # The first GMI round did not move the bound (big-M models: the paper's
+                # never do). Take its rows back out, with the basis from before them, so
+                # the tree's LPs do not carry them; that round's covers go back in.
+                m_before, token, kept, x_before = trial
+                lp.truncate_rows(m_before, token)
+                back = [i for i in range(kept, len(rows_idx)) if not is_gomory[i]]
+                dropped_trial = len(rows_idx) - kept - len(back)
+                for lst in (rows_idx, rows_val, rows_rhs, is_gomory):
+                    lst[kept:] = [lst[i] for i in back]
+                added -= dropped_trial
+                data = _with_rows(problem.data, rows_idx, rows_val, rows_rhs) if rows_idx \
+                    else problem.data
+                if back:
+                    lp.add_rows(data.A[m_before:], data.row_lower[m_before:],
+                                data.row_upper[m_before:])
+                trial = None
+                history.pop()
+                gomory_sent = False
+                last, x_last = history[-1], x_before
+                if back:
+                    continue
+                break  # the LP is back at its optimum before the trial, and nothing is new
+        trial = None
         if len(history) > 3 and last - history[-4] <= MIN_PROGRESS * max(1.0, abs(last)):
             break
         xi = r.x[problem.int_idx]
         if np.all(np.abs(xi - np.round(xi)) <= int_tol):
             break
-        new = 0
+        found = []
         for k in sacks:
             cut = _separate(k, r.x)
-            if cut is None:
-                continue
+            if cut is not None:
+                found.append(cut)
+        covers = len(found)
+        if gomory and round_no < GOMORY_ROUNDS:
+            if math.isnan(before_gomory) and hasattr(lp, "truncate_rows"):
+                trial = (data.m, r.warm, len(rows_idx), r.x)
+            tableau = lp.tableau()
+            if tableau is not None:
+                # The first round is a trial with a few cuts: if they do not move the
+                # bound it costs little (the paper's big-M models: about 10 ms).
+                per_round = GOMORY_TRIAL if trial is not None else GOMORY_PER_ROUND
+                found += gomory_cuts(tableau, data.A, data.row_lower, data.row_upper,
+                                     problem.lower, problem.upper, is_int, r.x, per_round)
+            if math.isnan(before_gomory):
+                before_gomory = last
+        gomory_sent = len(found) > covers
+        new = 0
+        for number, cut in enumerate(found):
             key = cut[0].tobytes() + cut[1].tobytes()
             if key in seen:
                 continue
@@ -195,17 +277,58 @@ def add_root_cuts(
             rows_idx.append(cut[0])
             rows_val.append(cut[1])
             rows_rhs.append(cut[2])
+            is_gomory.append(number >= covers)
             new += 1
         if new == 0:
             break
         rounds += 1
         added += new
-        data = _with_rows(problem.data, rows_idx, rows_val, rows_rhs)
-    reusable = lp if lps and lp_data is data else None
+        fresh = _with_rows(problem.data, rows_idx, rows_val, rows_rhs)
+        lp.add_rows(fresh.A[data.m:], fresh.row_lower[data.m:], fresh.row_upper[data.m:])
+        data = fresh
+        x_last = None
     if added == 0:
-        return RootCuts(problem, 0, rounds, lps, first, last, reusable)
-    new_problem = dataclasses.replace(problem, data=data)
-    return RootCuts(new_problem, added, rounds, lps, first, last, reusable)
+        return RootCuts(problem, 0, rounds, lps, first, last, lp if lps else None, 0,
+                        dropped_trial)
+    if not any(is_gomory):
+        # The backend holds the cuts and the last basis: a warm start for the search's root.
+        return RootCuts(dataclasses.replace(problem, data=data), added, rounds, lps, first,
+                        last, lp, 0, dropped_trial)
+    if x_last is None:  # the last round added rows: solve once more to see which bind
+        r = lp.solve(problem.lower, problem.upper)
+        lps += 1
+        x_last = r.x if r.status == "optimal" else None
+        if x_last is not None:
+            last = r.objective
+    # GMI cuts are dense: those slack at the root's last LP are dropped (all of them if they
+    # never raised the bound: they would only slow every LP of the tree), and the ones kept
+    # go after the model's rows and the covers, beyond bound propagation's reach.
+    useless = last - before_gomory <= GOMORY_MIN_GAIN * max(1.0, abs(last))
+    kept_gomory = []
+    covers_idx = []
+    for i, gmi in enumerate(is_gomory):
+        if not gmi:
+            covers_idx.append(i)
+        elif not useless and (
+            x_last is None or _binding(rows_idx[i], rows_val[i], rows_rhs[i], x_last)
+        ):
+            kept_gomory.append(i)
+    order = covers_idx + kept_gomory
+    dropped = len(is_gomory) - len(covers_idx) - len(kept_gomory) + dropped_trial
+    if not order:
+        return RootCuts(problem, 0, rounds, lps, first, last, None, 0, dropped)
+    final = _with_rows(problem.data, [rows_idx[i] for i in order],
+                       [rows_val[i] for i in order], [rows_rhs[i] for i in order])
+    new_problem = dataclasses.replace(
+        problem, data=final, propagated_rows=problem.data.m + len(covers_idx)
+    )
+    return RootCuts(new_problem, len(order), rounds, lps, first, last, None, len(kept_gomory),
+                    dropped)
+
+
+def _binding(idx: np.ndarray, val: np.ndarray, rhs: float, x: np.ndarray) -> bool:
+    """Whether the row ``val·x[idx] <= rhs`` holds with (nearly) no slack at x."""
+    return float(val @ x[idx]) >= rhs - BINDING_TOL * max(1.0, abs(rhs))
 
 
 def _with_rows(

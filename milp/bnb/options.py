@@ -57,6 +57,10 @@ class BnbOptions:
     cuts : bool
         Extended knapsack cover cuts at the root (linear objectives only), in
         rounds while they are violated and the root bound moves.
+    gomory_cuts : bool
+        With ``cuts``: Gomory mixed-integer cuts from the root LP's tableau in
+        the same rounds (see :mod:`milp.bnb.gomory`); needs a backend that gives
+        its tableau (``highspy``), and is skipped with ``linprog``.
     secant_cuts : bool
         At every node, the secant rows of the convex (or concave) piecewise-
         linear approximations the model records, where the LP point violates
@@ -102,6 +106,7 @@ class BnbOptions:
     heuristics: bool = True
     propagate: bool = True
     cuts: bool = True
+    gomory_cuts: bool = True
     secant_cuts: bool = True
     backend: str = field(default_factory=lambda: default_backend())
     log: str | Path | TextIO | None = None

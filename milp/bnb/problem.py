@@ -60,6 +60,9 @@ class Problem:
     model_upper: np.ndarray
     priority: np.ndarray | None = None
     """Branching priorities of the columns (:meth:`milp.model.Model.add_column`), or None."""
+    propagated_rows: int | None = None
+    """Bound propagation reads only the first this many rows (None: all). The root's GMI
+    cuts come after them: dense rows that cost propagation much and rarely tighten a bound."""
 
     @property
     def n(self) -> int:

@@ -59,13 +59,16 @@ class Propagator:
 
     def __init__(self, problem: Problem, feas_tol: float):
         A = problem.data.A.tocsr()
+        rows = problem.propagated_rows
+        if rows is not None and rows < A.shape[0]:
+            A = A[:rows]
         A.sum_duplicates()
         self.m = A.shape[0]
         self.row = np.repeat(np.arange(self.m), np.diff(A.indptr))
         self.col = A.indices.astype(np.int64)
         self.a = A.data.astype(float)
-        self.rl = problem.data.row_lower
-        self.ru = problem.data.row_upper
+        self.rl = problem.data.row_lower[: self.m]
+        self.ru = problem.data.row_upper[: self.m]
         self.is_int = np.zeros(problem.n, dtype=bool)
         self.is_int[problem.int_idx] = True
         self.tol = feas_tol

@@ -200,9 +200,10 @@ def hard_knapsack(n=30, seed=1) -> Model:
 
 def test_node_limit_status_and_honest_bound():
     m = hard_knapsack()
-    full = solve(m)
+    # GMI cuts close this knapsack at the root; the test needs a tree.
+    full = solve(m, gomory_cuts=False)
     assert full.status == "optimal" and full.nodes > 5
-    r = solve(m, node_limit=3)
+    r = solve(m, node_limit=3, gomory_cuts=False)
     assert r.status == "node_limit" and r.nodes == 3
     assert r.bound >= full.objective - 1e-9  # a valid upper bound (maximising)
     if r.x is not None:
@@ -227,7 +228,7 @@ def test_relative_gap_stops_early_with_a_valid_bound():
 def test_event_log_describes_a_tree(tmp_path):
     path = tmp_path / "tree.tsv"
     m = hard_knapsack(12, seed=2)
-    r = solve(m, log=path, heuristics=False, node_selection="best-bound")
+    r = solve(m, log=path, heuristics=False, node_selection="best-bound", gomory_cuts=False)
     text = path.read_text()
     assert text.startswith("# milp.bnb node-event log")
     events = read_event_log(text)
@@ -308,7 +309,7 @@ def test_one_hot_group_branching(one_hot):
 def test_one_hot_log_names_the_group_row():
     m, _ = one_hot_model()
     buf = io.StringIO()
-    solve(m, one_hot=True, heuristics=False, log=buf)
+    solve(m, one_hot=True, heuristics=False, log=buf, gomory_cuts=False)  # a tree, not cuts
     events = read_event_log(buf.getvalue())
     split = [e for e in events if e["event"] == "branched"]
     assert split and all(e["variable"].startswith("one_of_4_slot") for e in split)
