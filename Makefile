@@ -18,7 +18,7 @@ venv: $(STAMP)
 ## make test: the whole test suite (unit, golden, MIPLIB easy tier); CI runs this.
 test: $(STAMP)
 	$(BIN)/python -m ruff check milp multicopter tests benchmarks
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto
 
 ## make reproduce: the paper's tables (and figures, into out/figures).
 reproduce: $(STAMP)
