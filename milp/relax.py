@@ -149,6 +149,7 @@ class LPBackend(Protocol):
         warm: Any = None,
         time_limit: float | None = None,
         presolve: bool = True,
+        strict: bool = False,
     ) -> LPResult:
         """Solve the LP over the box ``lower <= x <= upper`` (and the rows).
 
@@ -157,7 +158,11 @@ class LPBackend(Protocol):
         ``presolve=False`` asks for a solve without HiGHS's presolve, whose
         "infeasible" verdict is not always right for an unbounded LP (HiGHS 1.16
         via scipy 1.17 calls some unbounded LPs infeasible); the search re-checks
-        an infeasible root this way.
+        an infeasible root this way. ``strict=True`` solves cold, without presolve,
+        to the primal feasibility tolerance :data:`STRICT_PRIMAL_TOLERANCE`: HiGHS
+        measures its default 1e-7 on the *scaled* rows, and a row with a coefficient
+        of 6·10⁴ can then be violated by 2·10⁻⁶ unscaled, more than a model's check
+        allows (used to clean up a point the search is about to accept).
         """
         ...
 
@@ -221,9 +226,12 @@ class LinprogBackend:
         warm: Any = None,
         time_limit: float | None = None,
         presolve: bool = True,
+        strict: bool = False,
     ) -> LPResult:
         c = self.data.cost if cost is None else cost
-        options: dict[str, Any] = {} if presolve else {"presolve": False}
+        options: dict[str, Any] = {} if presolve and not strict else {"presolve": False}
+        if strict:
+            options["primal_feasibility_tolerance"] = STRICT_PRIMAL_TOLERANCE
         if time_limit is not None:
             options["time_limit"] = max(float(time_limit), 1e-3)
         res = linprog(
@@ -282,6 +290,9 @@ def _stdout_silenced() -> Any:
 
 #: The highspy backend's dual feasibility tolerance (see HighsBackend.__init__).
 DUAL_FEASIBILITY_TOLERANCE = 1e-9
+#: HiGHS's primal feasibility tolerance, and the one of a ``strict`` solve (LPBackend.solve).
+DEFAULT_PRIMAL_TOLERANCE = 1e-7
+STRICT_PRIMAL_TOLERANCE = 1e-10
 #: A warm basis is dropped for a cold, presolved solve when the node fixes more of its basic
 #: columns than this share of columns + rows (the paper's flight-time models: 25 % faster).
 COLD_START_SHARE = 0.02
@@ -359,11 +370,15 @@ class HighsBackend:
         warm: Any = None,
         time_limit: float | None = None,
         presolve: bool = True,
+        strict: bool = False,
     ) -> LPResult:
         h = self._h
-        if not presolve:
+        if not presolve or strict:
             h.clearSolver()  # a cold solve, no presolve
             h.setOptionValue("presolve", "off")
+            warm = None
+        if strict:
+            h.setOptionValue("primal_feasibility_tolerance", STRICT_PRIMAL_TOLERANCE)
         changed = np.flatnonzero((lower != self._lower) | (upper != self._upper))
         if warm is not None and warm is not self._current_warm:
             # Each basic column that this box fixes costs the dual simplex about one pivot
@@ -394,8 +409,10 @@ class HighsBackend:
             h.setOptionValue("time_limit", tl)
             self._time_limit_set = tl
         h.run()
-        if not presolve:
+        if not presolve or strict:
             h.setOptionValue("presolve", "choose")
+        if strict:
+            h.setOptionValue("primal_feasibility_tolerance", DEFAULT_PRIMAL_TOLERANCE)
         ms = h.getModelStatus()
         info = h.getInfo()
         iters = int(info.simplex_iteration_count)
@@ -698,10 +715,12 @@ class LPRelaxation:
         return Relaxed("optimal", r.x, r.objective, r.objective, r.warm)
 
     def solve_lp(
-        self, lower: np.ndarray, upper: np.ndarray, *, time_limit: float | None = None
+        self, lower: np.ndarray, upper: np.ndarray, *, time_limit: float | None = None,
+        strict: bool = False,
     ) -> LPResult:
-        """The raw LP over a box (used by heuristics that fix columns)."""
-        return self.backend.solve(lower, upper, time_limit=time_limit)
+        """The raw LP over a box (used by heuristics that fix columns; ``strict``: see
+        :meth:`LPBackend.solve`)."""
+        return self.backend.solve(lower, upper, time_limit=time_limit, strict=strict)
 
 
 def check_psd(Q: sp.spmatrix, *, what: str = "objective Q") -> None:
@@ -868,9 +887,11 @@ class QPRelaxation:
         return self.solve(lower, upper, time_limit=time_limit)
 
     def solve_lp(
-        self, lower: np.ndarray, upper: np.ndarray, *, time_limit: float | None = None
+        self, lower: np.ndarray, upper: np.ndarray, *, time_limit: float | None = None,
+        strict: bool = False,
     ) -> LPResult:
-        """The QP over a box as an :class:`LPResult` (for heuristics that fix columns).
+        """The QP over a box as an :class:`LPResult` (for heuristics that fix columns;
+        ``strict`` is accepted and ignored: OSQP has no such switch).
 
         The returned ``objective`` is the true ``f(x)`` at OSQP's point; the
         caller re-checks the point's feasibility before trusting it.

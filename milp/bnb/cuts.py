@@ -379,9 +379,10 @@ class SecantCuts:
         self.tol = feas_tol
         self.pieces = []
         self.breakpoints: list[np.ndarray] = []
-        for st in getattr(problem.model, "structures", []):
+        for st in problem.structures:
             if (st.get("kind") != "piecewise-linear" or not st.get("secant_cuts")
-                    or st.get("shape") not in ("convex", "concave")):
+                    or st.get("shape") not in ("convex", "concave")
+                    or min(int(st["x"]), int(st["y"])) < 0):  # x or y fixed by the presolve
                 continue
             self.pieces.append((int(st["x"]), int(st["y"]), np.asarray(st["slopes"], float),
                                 np.asarray(st["intercepts"], float), st["shape"] == "convex"))

@@ -75,7 +75,14 @@ class Heuristics:
         if r.status != "optimal":
             return HeuristicResult(None, 1, "fix")
         z = self.rounded(r.x)
-        return HeuristicResult(z if self.p.feasible(z, self.feas_tol) else None, 1, "fix")
+        if self.p.feasible(z, self.feas_tol):
+            return HeuristicResult(z, 1, "fix")
+        # Feasible to HiGHS's scaled tolerance but not to the model's: once more, strictly.
+        r = self.relax.solve_lp(lo, hi, time_limit=time_limit, strict=True)
+        if r.status != "optimal":
+            return HeuristicResult(None, 2, "fix")
+        z = self.rounded(r.x)
+        return HeuristicResult(z if self.p.feasible(z, self.feas_tol) else None, 2, "fix")
 
     def dive(
         self,

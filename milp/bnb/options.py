@@ -54,6 +54,10 @@ class BnbOptions:
     propagate : bool
         Activity-based bound propagation on the rows at every node, before its
         LP (fixes integer columns, proves some nodes infeasible without an LP).
+    presolve : bool
+        Before the root: propagate, probe the small one-hot groups, remove the
+        columns that are fixed and the rows that can no longer bind, and search
+        the smaller problem (see :mod:`milp.bnb.presolve`; linear objectives only).
     cuts : bool
         Extended knapsack cover cuts at the root (linear objectives only), in
         rounds while they are violated and the root bound moves.
@@ -105,6 +109,7 @@ class BnbOptions:
     one_hot: bool = True
     heuristics: bool = True
     propagate: bool = True
+    presolve: bool = True
     cuts: bool = True
     gomory_cuts: bool = True
     secant_cuts: bool = True

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
@@ -63,6 +63,16 @@ class Problem:
     propagated_rows: int | None = None
     """Bound propagation reads only the first this many rows (None: all). The root's GMI
     cuts come after them: dense rows that cost propagation much and rarely tighten a bound."""
+    row_scale: tuple[np.ndarray, np.ndarray] | None = None
+    """Row bounds whose magnitudes set the rows' tolerance in :meth:`feasible`, for the
+    first rows (None: the rows' own bounds). The presolve shifts a row's bounds by its
+    fixed columns' activity; the model measures a violation against the unshifted bound
+    (``tol · max(1, |bound|)``), and so must the search, or it rejects points the model
+    accepts."""
+    structures: list[dict] = field(default_factory=list)
+    """The model's structures (:meth:`milp.model.Model.add_structure`) in this problem's
+    column indices. After the presolve (:mod:`milp.bnb.presolve`) a column it removed reads
+    −1 in them."""
 
     @property
     def n(self) -> int:
@@ -88,7 +98,13 @@ class Problem:
     def feasible(self, x: np.ndarray, tol: float) -> bool:
         """Whether x meets every row and the model's own column bounds (integrality aside)."""
         d = self.data
-        return _feasible(d.A, d.row_lower, d.row_upper, self.model_lower, self.model_upper, x, tol)
+        scale_lower, scale_upper = d.row_lower, d.row_upper
+        if self.row_scale is not None:
+            k = self.row_scale[0].size
+            scale_lower = np.concatenate([self.row_scale[0], d.row_lower[k:]])
+            scale_upper = np.concatenate([self.row_scale[1], d.row_upper[k:]])
+        return _feasible(d.A, d.row_lower, d.row_upper, self.model_lower, self.model_upper, x,
+                         tol, (scale_lower, scale_upper))
 
     def round_bound(self, bound: float) -> float:
         """A node bound, rounded up to the next integer when the objective is integral.
@@ -118,6 +134,8 @@ class Problem:
             self.model_lower,
             self.model_upper,
             self.priority,
+            row_scale=self.row_scale,
+            structures=self.structures,
         )
 
 
@@ -160,6 +178,7 @@ def build_problem(model: Model, int_tol: float) -> Problem:
         mf.col_lower,
         mf.col_upper,
         mf.priority,
+        structures=list(getattr(model, "structures", [])),
     )
 
 
@@ -193,12 +212,16 @@ def _feasible(
     col_upper: np.ndarray,
     x: np.ndarray,
     tol: float,
+    row_scale: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> bool:
-    """Rows and bounds hold at x, measured as :meth:`milp.model.Model.violations` does."""
+    """Rows and bounds hold at x, measured as :meth:`milp.model.Model.violations` does
+    (``row_scale``: the (lower, upper) bounds whose magnitudes scale the rows' tolerance,
+    the rows' own by default)."""
     ax = A @ x
+    scale_lower, scale_upper = (row_lower, row_upper) if row_scale is None else row_scale
     for over, bound in (
-        (ax - row_upper, row_upper),
-        (row_lower - ax, row_lower),
+        (ax - row_upper, scale_upper),
+        (row_lower - ax, scale_lower),
         (x - col_upper, col_upper),
         (col_lower - x, col_lower),
     ):

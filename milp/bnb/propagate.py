@@ -90,12 +90,17 @@ class Propagator:
         self.row_ptr = A.indptr.astype(np.int64)
         self.col_ptr = np.zeros(problem.n + 1, dtype=np.int64)
         np.cumsum(np.bincount(self.col, minlength=problem.n), out=self.col_ptr[1:])
-        self.pwl = [
-            (int(st["x"]), np.asarray(st["deltas"], dtype=np.int64),
-             np.asarray(st["breakpoints_x"], dtype=float))
-            for st in getattr(problem.model, "structures", [])
-            if st.get("kind") == "piecewise-linear"
-        ]
+        # (x, region booleans, their intervals' ends): a boolean the presolve removed (−1)
+        # is left out with its interval.
+        self.pwl = []
+        for st in problem.structures:
+            if st.get("kind") != "piecewise-linear" or int(st["x"]) < 0:
+                continue
+            deltas = np.asarray(st["deltas"], dtype=np.int64)
+            bx = np.asarray(st["breakpoints_x"], dtype=float)
+            present = deltas >= 0
+            if present.any():
+                self.pwl.append((int(st["x"]), deltas[present], bx[:-1][present], bx[1:][present]))
 
     def _activity(
         self, lower: np.ndarray, upper: np.ndarray
@@ -231,10 +236,10 @@ class Propagator:
             margin = 1e-6 * np.maximum(1.0, np.abs(np.where(np.isfinite(lo), lo, 0.0)))
             keep_lo = cont & ~(new_lo > lo + margin)
             new_lo[keep_lo] = lo[keep_lo]
-            for xj, deltas, bx in self.pwl:
+            for xj, deltas, region_lo, region_hi in self.pwl:
                 x_lo, x_hi = new_lo[xj], new_hi[xj]
                 slack = self.tol * max(1.0, abs(x_lo), abs(x_hi))
-                outside = (bx[1:] < x_lo - slack) | (bx[:-1] > x_hi + slack)
+                outside = (region_hi < x_lo - slack) | (region_lo > x_hi + slack)
                 new_hi[deltas[outside]] = np.minimum(new_hi[deltas[outside]], 0.0)
             if np.any(new_lo > new_hi + self.tol * np.maximum(1.0, np.abs(new_hi))):
                 return Propagated(True, empty, lo0, hi0)

@@ -12,6 +12,7 @@ from ..relax import LPRelaxation, QPRelaxation, make_lp_backend
 from ..result import SolveResult, relative_gap
 from .cuts import SecantCuts, add_root_cuts
 from .options import BnbOptions, option_names
+from .presolve import presolve
 from .problem import Problem, build_problem
 from .report import EventLog, Progress
 from .search import Outcome, Search
@@ -65,7 +66,10 @@ def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> 
     """
     opts = _options(options, overrides)
     start = time.perf_counter()
-    problem = build_problem(model, opts.int_tol)
+    original = problem = build_problem(model, opts.int_tol)
+    reduction = presolve(problem, opts.feas_tol) if opts.presolve else None
+    if reduction is not None:
+        problem = reduction.problem
     cuts = None
     if opts.cuts and not problem.is_quadratic:
         deadline = None if opts.time_limit is None else start + opts.time_limit
@@ -95,6 +99,11 @@ def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> 
             root_lp_bound=problem.to_model_sense(cuts.bound_before),
             root_bound_after_cuts=problem.to_model_sense(cuts.bound_after),
         )
+    if reduction is not None:
+        out.x = reduction.expand(out.x)
+        if "pool" in out.stats:
+            out.stats["pool"] = [reduction.expand(x) for x in out.stats["pool"]]
+        out.stats.update(reduction.stats(original))
     result = _result(problem, out, time.perf_counter() - start)
     if opts.check and result.x is not None:
         model.check(result.x, tol=opts.feas_tol, int_tol=opts.int_tol)

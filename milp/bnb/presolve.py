@@ -1,0 +1,277 @@
+"""The root presolve: fix what the rows prove, then drop the rows that can no longer bind.
+
+Every step is a *primal* reduction: it removes no feasible point of the model (up to
+the feasibility tolerance), so the optimum, an infeasibility verdict and the ties a
+solution pool collects are all unchanged. There is no dual argument (nothing is fixed
+because the objective would prefer it).
+
+1. **Propagation.** Activity-based bound tightening over every row from the root
+   bounds (:class:`milp.bnb.propagate.Propagator`).
+2. **One-hot probing.** For each one-hot group ``Σ_{i∈G} δ_i = 1`` of at most
+   :data:`PROBE_GROUP_MAX` members, each member in turn is set to 1 and the rows
+   propagated. A member whose propagation is infeasible is fixed to 0. Since exactly
+   one member is 1, every column lies within the *hull* of its propagated bounds over
+   the members left (disjunctive bound tightening): a region boolean that no choice
+   of the group leaves free is fixed to 0. On the paper's models these are the
+   propeller, motor and battery selections (4, 3 and 4 members), whose choice
+   decides most of the region booleans of the piecewise-linear approximations.
+3. **Removal.** An integer column whose bounds meet is fixed, and so is a continuous
+   column that propagation pins to one of its own bounds (a big-M row with its
+   boolean at 0); fixed columns leave the problem, their values moving into the row
+   bounds and the objective constant. A row whose activity over the box left cannot
+   leave its bounds is dropped.
+
+The box used for step 3's redundancy test is the propagated one for the integer
+columns and the model's own bounds for the continuous ones, so the reduced problem
+hands the LP no bound computed by floating-point sums on a continuous column (see
+:mod:`milp.bnb.propagate` on why). The tightened integer bounds become the reduced
+problem's own bounds: a row dropped may rely on them.
+
+A quadratic objective is not presolved.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..relax import LPData
+from .problem import Problem, find_one_hot_groups
+from .propagate import Propagator
+
+#: One-hot groups of at most this many members are probed (one propagation per member).
+PROBE_GROUP_MAX = 16
+#: A row is redundant when its activity range lies within its bounds widened by this
+#: share of ``max(1, |bound|)`` (far below the feasibility tolerance it is checked with).
+REDUNDANCY_TOL = 1e-9
+
+
+@dataclass
+class Presolved:
+    """A reduced problem and the way back to the original columns.
+
+    Attributes
+    ----------
+    problem : Problem
+        The reduced problem (its ``c0`` includes the fixed columns' objective).
+    columns : numpy.ndarray
+        For each column of the reduced problem, its index in the original.
+    rows : numpy.ndarray
+        For each row of the reduced problem, its index in the original.
+    x_fixed : numpy.ndarray
+        A point of the original's length holding the removed columns' values.
+    probing_fixings : int
+        Integer columns fixed by step 2 beyond what step 1 fixed.
+    """
+
+    problem: Problem
+    columns: np.ndarray
+    rows: np.ndarray
+    x_fixed: np.ndarray
+    probing_fixings: int
+
+    def expand(self, x: np.ndarray | None) -> np.ndarray | None:
+        """A point of the reduced problem as a point of the original."""
+        if x is None:
+            return None
+        full = self.x_fixed.copy()
+        full[self.columns] = x
+        return full
+
+    def stats(self, original: Problem) -> dict[str, int]:
+        """What the presolve removed, for ``SolveResult.stats``."""
+        return {
+            "presolve_removed_columns": original.n - self.columns.size,
+            "presolve_removed_rows": original.data.m - self.rows.size,
+            "presolve_probing_fixings": self.probing_fixings,
+        }
+
+
+def presolve(problem: Problem, feas_tol: float) -> Presolved | None:
+    """Reduce ``problem`` (steps in the module docstring).
+
+    Returns None when there is nothing to remove, when the objective is quadratic, when
+    propagation proves the root infeasible (the search then proves it as before) or when
+    no column or no row would be left.
+    """
+    if problem.is_quadratic or problem.n == 0 or problem.data.m == 0:
+        return None
+    propagator = Propagator(problem, feas_tol)
+    root = propagator.run(problem.lower, problem.upper)
+    if root.infeasible or root.box is None:
+        return None
+    lo, hi = root.box
+    is_int = np.zeros(problem.n, dtype=bool)
+    is_int[problem.int_idx] = True
+    fixed_before = int(np.count_nonzero(is_int & (lo == hi)))
+    probed = _probe_one_hot(problem, propagator, lo, hi)
+    if probed is None:
+        return None
+    lo, hi = probed
+    probing_fixings = int(np.count_nonzero(is_int & (lo == hi))) - fixed_before
+
+    own_lo, own_hi = problem.lower, problem.upper
+    new_lo = np.where(is_int, lo, own_lo)
+    new_hi = np.where(is_int, hi, own_hi)
+    x_fixed = np.zeros(problem.n)
+    fixed = is_int & (new_lo == new_hi)
+    x_fixed[fixed] = new_lo[fixed]
+    # A continuous column pinned to one of its own bounds (x <= M·δ with δ = 0, x >= 0).
+    at_lower = ~is_int & np.isfinite(own_lo) & (hi <= own_lo)
+    at_upper = ~is_int & np.isfinite(own_hi) & (lo >= own_hi) & ~at_lower
+    x_fixed[at_lower] = own_lo[at_lower]
+    x_fixed[at_upper] = own_hi[at_upper]
+    fixed |= at_lower | at_upper | (own_lo == own_hi)
+    x_fixed[own_lo == own_hi] = own_lo[own_lo == own_hi]
+    new_lo[fixed] = new_hi[fixed] = x_fixed[fixed]
+
+    data = problem.data
+    A = data.A.tocsr()
+    keep_rows = ~_redundant(A, data.row_lower, data.row_upper, new_lo, new_hi)
+    keep_cols = ~fixed
+    if not keep_cols.any() or not keep_rows.any():
+        return None
+    if keep_cols.all() and keep_rows.all():
+        return None
+    columns = np.flatnonzero(keep_cols)
+    rows = np.flatnonzero(keep_rows)
+    A_rows = A[rows]
+    shift = A_rows[:, np.flatnonzero(fixed)] @ x_fixed[fixed]
+    reduced_A = sp.csr_matrix(A_rows[:, columns])
+    reduced = LPData(
+        reduced_A,
+        data.row_lower[rows] - shift,
+        data.row_upper[rows] - shift,
+        data.cost[columns].copy(),
+        new_lo[columns].copy(),
+        new_hi[columns].copy(),
+        None,
+    )
+    new_index = np.full(problem.n, -1, dtype=np.int64)
+    new_index[columns] = np.arange(columns.size)
+    int_idx = new_index[problem.int_idx]
+    int_idx = int_idx[int_idx >= 0]
+    red_is_int = is_int[columns]
+    row_names = problem.model.matrix().row_names
+    groups = find_one_hot_groups(
+        reduced_A, reduced.row_lower, reduced.row_upper, red_is_int,
+        reduced.col_lower, reduced.col_upper, [row_names[i] for i in rows],
+    )
+    group_of = np.full(columns.size, -1, dtype=np.int64)
+    for g_id in range(len(groups) - 1, -1, -1):  # first group wins, as in build_problem
+        group_of[groups[g_id].members] = g_id
+    cost = reduced.cost
+    integral = bool(not np.any(cost[~red_is_int] != 0.0)
+                    and np.all(cost[red_is_int] == np.round(cost[red_is_int])))
+    model_lower = np.where(is_int, new_lo, problem.model_lower)[columns]
+    model_upper = np.where(is_int, new_hi, problem.model_upper)[columns]
+    reduced_problem = dataclasses.replace(
+        problem,
+        data=reduced,
+        c0=problem.c0 + float(data.cost[fixed] @ x_fixed[fixed]),
+        lower=reduced.col_lower.copy(),
+        upper=reduced.col_upper.copy(),
+        int_idx=int_idx,
+        names=[problem.names[j] for j in columns],
+        groups=groups,
+        group_of=group_of,
+        integral_objective=integral,
+        model_lower=model_lower,
+        model_upper=model_upper,
+        priority=None if problem.priority is None else problem.priority[columns],
+        propagated_rows=None,
+        row_scale=_scale_of(problem, rows),
+        structures=[_remapped(st, new_index) for st in problem.structures],
+    )
+    return Presolved(reduced_problem, columns, rows, x_fixed, probing_fixings)
+
+
+def _probe_one_hot(
+    problem: Problem, propagator: Propagator, lo: np.ndarray, hi: np.ndarray
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """Step 2 on the box (lo, hi); None if a group has no feasible member left."""
+    lo, hi = lo.copy(), hi.copy()
+    for group in problem.groups:
+        members = group.members[hi[group.members] > 0.5]
+        if members.size < 2 or group.members.size > PROBE_GROUP_MAX:
+            continue
+        hull_lo = np.full(problem.n, np.inf)
+        hull_hi = np.full(problem.n, -np.inf)
+        feasible_members = 0
+        for j in members:
+            trial_lo = lo.copy()
+            trial_lo[j] = 1.0
+            out = propagator.run(trial_lo, hi, start=(lo, hi))
+            if out.infeasible or out.box is None:
+                hi[j] = 0.0
+                continue
+            feasible_members += 1
+            np.minimum(hull_lo, out.box[0], out=hull_lo)
+            np.maximum(hull_hi, out.box[1], out=hull_hi)
+        if feasible_members == 0:
+            return None  # every member infeasible: the search will prove it
+        lo = np.maximum(lo, hull_lo)
+        hi = np.minimum(hi, hull_hi)
+        again = propagator.run(lo, hi, start=(lo, hi))
+        if again.infeasible or again.box is None:
+            return None
+        lo, hi = again.box
+    return lo, hi
+
+
+def _redundant(
+    A: sp.csr_matrix, row_lower: np.ndarray, row_upper: np.ndarray,
+    lo: np.ndarray, hi: np.ndarray,
+) -> np.ndarray:
+    """Rows whose least and greatest activity over the box lie within their bounds."""
+    least = _extreme_activity(A, lo, hi, least=True)
+    most = _extreme_activity(A, lo, hi, least=False)
+
+    def slack(bound: np.ndarray) -> np.ndarray:
+        return REDUNDANCY_TOL * np.maximum(1.0, np.abs(np.where(np.isfinite(bound), bound, 0.0)))
+
+    with np.errstate(invalid="ignore"):
+        return (most <= row_upper + slack(row_upper)) & (least >= row_lower - slack(row_lower))
+
+
+def _extreme_activity(
+    A: sp.csr_matrix, lo: np.ndarray, hi: np.ndarray, *, least: bool
+) -> np.ndarray:
+    """Each row's least (or greatest) ``A_i x`` over the box; ±inf where unbounded."""
+    A = sp.csr_matrix(A)
+    col = A.indices
+    pos = A.data > 0
+    at = np.where(pos == least, lo[col], hi[col])
+    with np.errstate(invalid="ignore"):
+        terms = A.data * at
+    infinite = np.isinf(terms)
+    rows = np.repeat(np.arange(A.shape[0]), np.diff(A.indptr))
+    total = np.bincount(rows, np.where(infinite, 0.0, terms), A.shape[0])
+    unbounded = np.bincount(rows, infinite, A.shape[0]) > 0
+    total[unbounded] = -np.inf if least else np.inf
+    return total
+
+
+def _scale_of(problem: Problem, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The kept rows' unshifted bounds, for their tolerance (see Problem.row_scale)."""
+    if problem.row_scale is not None:
+        k = problem.row_scale[0].size
+        lower = np.concatenate([problem.row_scale[0], problem.data.row_lower[k:]])
+        upper = np.concatenate([problem.row_scale[1], problem.data.row_upper[k:]])
+    else:
+        lower, upper = problem.data.row_lower, problem.data.row_upper
+    return lower[rows].copy(), upper[rows].copy()
+
+
+def _remapped(structure: dict, new_index: np.ndarray) -> dict:
+    """A structure's column indices in the reduced problem (−1: removed)."""
+    out = dict(structure)
+    for key in ("x", "y"):
+        if key in out:
+            out[key] = int(new_index[int(out[key])])
+    if "deltas" in out:
+        out["deltas"] = [int(new_index[int(j)]) for j in out["deltas"]]
+    return out
