@@ -85,22 +85,27 @@ class Propagator:
         sorted_cols = self.col[self.by_col]
         self.col_starts = np.flatnonzero(np.r_[True, sorted_cols[1:] != sorted_cols[:-1]])
         self.col_present = sorted_cols[self.col_starts] if sorted_cols.size else sorted_cols
-        # Where each row's and each column's nonzeros are (CSR order; by_col order), for the
-        # incremental update of the activities after a round.
+        # Where each row's nonzeros are (CSR order), for the incremental update of the
+        # activities after a round.
         self.row_ptr = A.indptr.astype(np.int64)
-        self.col_ptr = np.zeros(problem.n + 1, dtype=np.int64)
-        np.cumsum(np.bincount(self.col, minlength=problem.n), out=self.col_ptr[1:])
-        # (x, region booleans, their intervals' ends): a boolean the presolve removed (−1)
-        # is left out with its interval.
-        self.pwl = []
+        self.n = problem.n
+        # The regions (x, boolean, interval) of the piecewise-linear structures; a boolean
+        # the presolve removed (−1) is left out with its interval.
+        region_x, region_delta, region_lo, region_hi = [], [], [], []
         for st in problem.structures:
             if st.get("kind") != "piecewise-linear" or int(st["x"]) < 0:
                 continue
             deltas = np.asarray(st["deltas"], dtype=np.int64)
             bx = np.asarray(st["breakpoints_x"], dtype=float)
             present = deltas >= 0
-            if present.any():
-                self.pwl.append((int(st["x"]), deltas[present], bx[:-1][present], bx[1:][present]))
+            region_x.append(np.full(int(present.sum()), int(st["x"]), dtype=np.int64))
+            region_delta.append(deltas[present])
+            region_lo.append(bx[:-1][present])
+            region_hi.append(bx[1:][present])
+        self.region_x = np.concatenate(region_x) if region_x else np.zeros(0, np.int64)
+        self.region_delta = np.concatenate(region_delta) if region_x else np.zeros(0, np.int64)
+        self.region_lo = np.concatenate(region_lo) if region_x else np.zeros(0)
+        self.region_hi = np.concatenate(region_hi) if region_x else np.zeros(0)
 
     def _activity(
         self, lower: np.ndarray, upper: np.ndarray
@@ -125,14 +130,6 @@ class Propagator:
         with np.errstate(invalid="ignore"):
             return np.where(pos, a * lo, a * hi), np.where(pos, a * hi, a * lo)
 
-    @staticmethod
-    def _ranges(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The concatenated ranges starts[k]:ends[k], and where each range begins in it."""
-        lengths = ends - starts
-        offsets = np.cumsum(lengths) - lengths
-        idx = np.repeat(starts - offsets, lengths) + np.arange(int(lengths.sum()))
-        return idx, offsets
-
     def _update_activity(
         self,
         changed: np.ndarray,
@@ -148,11 +145,18 @@ class Propagator:
         round-off accumulates over the rounds.
         """
         cmin, cmax, smin, smax, nmin, nmax = act
-        nz_cols, _ = self._ranges(self.col_ptr[changed], self.col_ptr[changed + 1])
-        nz = self.by_col[nz_cols]
+        # Masks over columns and rows, not sorting: O(nonzeros) passes are faster here
+        # than np.unique and index ranges (a fifth of the propagation's time, II-4).
+        col_mask = np.zeros(self.n, dtype=bool)
+        col_mask[changed] = True
+        nz = np.flatnonzero(col_mask[self.col])
         cmin[nz], cmax[nz] = self._contributions(lo, hi, nz)
-        rows = np.unique(self.row[nz])
-        sub, seg = self._ranges(self.row_ptr[rows], self.row_ptr[rows + 1])
+        row_mask = np.zeros(self.m, dtype=bool)
+        row_mask[self.row[nz]] = True
+        rows = np.flatnonzero(row_mask)
+        sub = np.flatnonzero(row_mask[self.row])
+        lengths = self.row_ptr[rows + 1] - self.row_ptr[rows]
+        seg = np.cumsum(lengths) - lengths
         inf_min, inf_max = np.isinf(cmin[sub]), np.isinf(cmax[sub])
         smin[rows] = np.add.reduceat(np.where(inf_min, 0.0, cmin[sub]), seg)
         smax[rows] = np.add.reduceat(np.where(inf_max, 0.0, cmax[sub]), seg)
@@ -236,11 +240,12 @@ class Propagator:
             margin = 1e-6 * np.maximum(1.0, np.abs(np.where(np.isfinite(lo), lo, 0.0)))
             keep_lo = cont & ~(new_lo > lo + margin)
             new_lo[keep_lo] = lo[keep_lo]
-            for xj, deltas, region_lo, region_hi in self.pwl:
-                x_lo, x_hi = new_lo[xj], new_hi[xj]
-                slack = self.tol * max(1.0, abs(x_lo), abs(x_hi))
-                outside = (region_hi < x_lo - slack) | (region_lo > x_hi + slack)
-                new_hi[deltas[outside]] = np.minimum(new_hi[deltas[outside]], 0.0)
+            if self.region_x.size:
+                x_lo, x_hi = new_lo[self.region_x], new_hi[self.region_x]
+                slack = self.tol * np.maximum(1.0, np.maximum(np.abs(x_lo), np.abs(x_hi)))
+                outside = (self.region_hi < x_lo - slack) | (self.region_lo > x_hi + slack)
+                out_deltas = self.region_delta[outside]
+                new_hi[out_deltas] = np.minimum(new_hi[out_deltas], 0.0)
             if np.any(new_lo > new_hi + self.tol * np.maximum(1.0, np.abs(new_hi))):
                 return Propagated(True, empty, lo0, hi0)
             new_lo = np.minimum(new_lo, new_hi)  # a continuous crossing within tolerance
