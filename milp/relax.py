@@ -296,6 +296,11 @@ STRICT_PRIMAL_TOLERANCE = 1e-10
 #: A warm basis is dropped for a cold, presolved solve when the node fixes more of its basic
 #: columns than this share of columns + rows (the paper's flight-time models: 25 % faster).
 COLD_START_SHARE = 0.02
+#: ... and also when it fixes at least COLD_START_STALE_MIN of them while at least
+#: COLD_START_FIXED_SHARE of all columns are fixed: HiGHS's presolve then removes so much
+#: of the LP that a cold solve costs less than the warm pivots (see HighsBackend.solve).
+COLD_START_STALE_MIN = 8
+COLD_START_FIXED_SHARE = 0.25
 
 
 class HighsBackend:
@@ -385,8 +390,12 @@ class HighsBackend:
             # from the warm basis; a node that fixes many (a component chosen, hundreds of
             # region booleans with it) is solved faster cold, by HiGHS's presolve, which
             # removes the fixed columns first.
-            stale = int(np.count_nonzero(warm.basic_columns(self._hs) & (lower == upper)))
-            if stale > COLD_START_SHARE * (self.data.n + self.data.m):
+            fixed = lower == upper
+            stale = int(np.count_nonzero(warm.basic_columns(self._hs) & fixed))
+            if stale > COLD_START_SHARE * (self.data.n + self.data.m) or (
+                stale >= COLD_START_STALE_MIN
+                and np.count_nonzero(fixed) >= COLD_START_FIXED_SHARE * self.data.n
+            ):
                 h.clearSolver()
                 warm = None
                 self._current_warm = None
