@@ -89,39 +89,48 @@ class RootCuts:
 
 
 def _knapsacks(problem: Problem) -> list[_Knapsack]:
-    """Every row side that reads as a binary knapsack after moving the rest right."""
+    """Every row side that reads as a binary knapsack after moving the rest right.
+
+    Vectorised over the nonzeros of the rows with two or more binaries (most big-M rows
+    have one); the knapsacks come in row order, a row's upper side before its lower.
+    """
     d = problem.data
     A = d.A.tocsr()
     lower, upper = problem.lower, problem.upper
     is_int = np.zeros(problem.n, dtype=bool)
     is_int[problem.int_idx] = True
     binary = is_int & (lower == 0.0) & (upper == 1.0)
+    m = A.shape[0]
+    rows = np.repeat(np.arange(m), np.diff(A.indptr))
+    per_row = np.bincount(rows, weights=binary[A.indices], minlength=m)
+    candidate = per_row >= 2
+    nz = np.flatnonzero(candidate[rows])
+    r, cols, vals = rows[nz], A.indices[nz], A.data[nz]
+    is_bin = binary[cols]
+    found = []
+    for side, (sign, rhs_all) in enumerate(((1.0, d.row_upper), (-1.0, -d.row_lower))):
+        c = sign * vals
+        rest = ~is_bin
+        with np.errstate(invalid="ignore"):
+            least = np.where(c > 0, c * lower[cols], c * upper[cols])
+        least = np.where(rest, least, 0.0)
+        unbounded = np.bincount(r, ~np.isfinite(least), m) > 0
+        with np.errstate(invalid="ignore"):
+            beta = rhs_all - np.bincount(r, np.where(np.isfinite(least), least, 0.0), m)
+        # c·x = c − c·(1 − x) for a complemented item (a negative weight).
+        beta = beta - np.bincount(r, np.where(is_bin & (c < 0), c, 0.0), m)
+        weight = np.bincount(r, np.where(is_bin, np.abs(c), 0.0), m)
+        with np.errstate(invalid="ignore"):
+            binds = weight > beta + 1e-9 * np.maximum(1.0, np.abs(beta))
+        keep = candidate & np.isfinite(rhs_all) & ~unbounded & binds
+        found += [(int(i), side, sign, float(beta[i])) for i in np.flatnonzero(keep)]
     out = []
-    # Only rows with two or more binaries can give a cover (most big-M rows have one).
-    rows = np.repeat(np.arange(A.shape[0]), np.diff(A.indptr))
-    per_row = np.bincount(rows, weights=binary[A.indices], minlength=A.shape[0])
-    for i in np.flatnonzero(per_row >= 2).tolist():
+    for i, _, sign, beta_i in sorted(found):
         s, e = A.indptr[i], A.indptr[i + 1]
-        cols, vals = A.indices[s:e], A.data[s:e]
-        is_bin = binary[cols]
-        for sign, rhs in ((1.0, d.row_upper[i]), (-1.0, -d.row_lower[i])):
-            if not math.isfinite(rhs):
-                continue
-            c = sign * vals
-            rest = ~is_bin
-            lo_r, hi_r = lower[cols[rest]], upper[cols[rest]]
-            with np.errstate(invalid="ignore"):
-                least = np.where(c[rest] > 0, c[rest] * lo_r, c[rest] * hi_r)
-            if not np.all(np.isfinite(least)):
-                continue
-            beta = rhs - float(least.sum())
-            cb, wb = cols[is_bin], c[is_bin]
-            comp = wb < 0
-            beta -= float(wb[comp].sum())  # c·x = c − c·(1 − x) for a complemented item
-            w = np.abs(wb)
-            if w.sum() <= beta + 1e-9 * max(1.0, abs(beta)):
-                continue  # no cover exists: the row never binds on binaries alone
-            out.append(_Knapsack(cb.astype(np.int64), w, comp, beta))
+        row_cols, c = A.indices[s:e], sign * A.data[s:e]
+        b = binary[row_cols]
+        wb = c[b]
+        out.append(_Knapsack(row_cols[b].astype(np.int64), np.abs(wb), wb < 0, beta_i))
     return out
 
 
