@@ -11,7 +11,10 @@ Layout (search, relaxation and reporting kept apart)
 - :mod:`.branching`: most-fractional, pseudo-cost, one-hot group branching.
 - :mod:`.heuristics`: simple rounding, fix-and-solve, fractional diving.
 - :mod:`.propagate`: activity-based bound propagation at every node.
-- :mod:`.cuts`: extended knapsack cover cuts at the root.
+- :mod:`.presolve`: before the root, the columns propagation and one-hot probing fix and
+  the rows that can no longer bind are removed; the search works on what is left.
+- :mod:`.cuts`: extended knapsack cover cuts at the root, and secant cuts at every node.
+- :mod:`.gomory`: Gomory mixed-integer cuts from the root LP's tableau.
 - :mod:`.search`: the loop. :mod:`.report`: progress lines and the event log.
 - :mod:`milp.relax`: the LP backends and the safe QP bound.
 
@@ -39,6 +42,7 @@ tab-separated, after a ``#`` comment line and a header line::
   the one-hot row whose group was split; for ``heuristic``, the heuristic
   (``rounding``, ``diving``, ``fix``).
 Empty fields are ``-``. :func:`milp.bnb.report.read_event_log` parses it back.
+Variables are named as in the model; a column the presolve removed never appears.
 The feasibility search that settles an unbounded relaxation, the root cut
 loop, strong-branching probes and dives are not logged as nodes (a dive's
 success appears as a ``heuristic`` event).

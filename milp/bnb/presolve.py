@@ -198,13 +198,14 @@ def _probe_one_hot(
         members = group.members[hi[group.members] > 0.5]
         if members.size < 2 or group.members.size > PROBE_GROUP_MAX:
             continue
+        propagated = (lo.copy(), hi.copy())  # the box the rows were last propagated over
         hull_lo = np.full(problem.n, np.inf)
         hull_hi = np.full(problem.n, -np.inf)
         feasible_members = 0
         for j in members:
             trial_lo = lo.copy()
             trial_lo[j] = 1.0
-            out = propagator.run(trial_lo, hi, start=(lo, hi))
+            out = propagator.run(trial_lo, hi, start=propagated)
             if out.infeasible or out.box is None:
                 hi[j] = 0.0
                 continue
@@ -215,7 +216,9 @@ def _probe_one_hot(
             return None  # every member infeasible: the search will prove it
         lo = np.maximum(lo, hull_lo)
         hi = np.minimum(hi, hull_hi)
-        again = propagator.run(lo, hi, start=(lo, hi))
+        # From the box before the hull, so that the rows of every column it moved are
+        # propagated again (``start`` marks the rows to revisit by what moved from it).
+        again = propagator.run(lo, hi, start=propagated)
         if again.infeasible or again.box is None:
             return None
         lo, hi = again.box
