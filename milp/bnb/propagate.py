@@ -136,6 +136,7 @@ class Propagator:
         lo: np.ndarray,
         hi: np.ndarray,
         act: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+        finite_box: bool = False,
     ) -> tuple[np.ndarray, np.ndarray]:
         """Bring ``act`` (in place) up to date after the columns ``changed`` moved.
 
@@ -157,6 +158,10 @@ class Propagator:
         sub = np.flatnonzero(row_mask[self.row])
         lengths = self.row_ptr[rows + 1] - self.row_ptr[rows]
         seg = np.cumsum(lengths) - lengths
+        if finite_box:  # no infinite contribution to count (see run)
+            smin[rows] = np.add.reduceat(cmin[sub], seg)
+            smax[rows] = np.add.reduceat(cmax[sub], seg)
+            return rows, sub
         inf_min, inf_max = np.isinf(cmin[sub]), np.isinf(cmax[sub])
         smin[rows] = np.add.reduceat(np.where(inf_min, 0.0, cmin[sub]), seg)
         smax[rows] = np.add.reduceat(np.where(inf_max, 0.0, cmax[sub]), seg)
@@ -196,28 +201,40 @@ class Propagator:
             (nmax == 0) & (smax < self.rl - scale_l)
         ):
             return Propagated(True, empty, lo0, hi0)
+        # In a finite box (every bound of the paper's models) no contribution is infinite:
+        # the rounds then skip the bookkeeping of infinite residuals. An infinite row side
+        # needs none either: (±inf − residual)/a is an infinite bound of the harmless sign.
+        finite_box = bool(np.isfinite(lo).all() and np.isfinite(hi).all())
         for _ in range(MAX_ROUNDS):
             # Only rows whose activity moved since the last round can give new bounds (the
             # others' were applied then): their nonzeros, sub, are the ones worked on.
             r, a, c = self.row[sub], self.a[sub], self.col[sub]
             cmin, cmax, pos = cmin_all[sub], cmax_all[sub], self.pos[sub]
-            # Residual activity of the other columns, where it is finite.
-            inf_min_here = np.isinf(cmin)
-            inf_max_here = np.isinf(cmax)
-            res_min_ok = (nmin[r] - inf_min_here) == 0
-            res_max_ok = (nmax[r] - inf_max_here) == 0
-            with np.errstate(invalid="ignore", divide="ignore"):
-                res_min = smin[r] - np.where(inf_min_here, 0.0, cmin)
-                res_max = smax[r] - np.where(inf_max_here, 0.0, cmax)
-                from_u = (self.ru[r] - res_min) / a  # bound on x_j from the row's upper side
-                from_l = (self.rl[r] - res_max) / a  # ... from its lower side
-            ok_u = res_min_ok & np.isfinite(self.ru[r])
-            ok_l = res_max_ok & np.isfinite(self.rl[r])
-            # a > 0: from_u is an upper bound, from_l a lower bound; a < 0: swapped.
-            ub_cand = np.where(pos, np.where(ok_u, from_u, np.inf), np.where(ok_l, from_l, np.inf))
-            lb_cand = np.where(
-                pos, np.where(ok_l, from_l, -np.inf), np.where(ok_u, from_u, -np.inf)
-            )
+            if finite_box:
+                with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+                    from_u = (self.ru[r] - (smin[r] - cmin)) / a
+                    from_l = (self.rl[r] - (smax[r] - cmax)) / a
+                ub_cand = np.where(pos, from_u, from_l)
+                lb_cand = np.where(pos, from_l, from_u)
+            else:
+                # Residual activity of the other columns, where it is finite.
+                inf_min_here = np.isinf(cmin)
+                inf_max_here = np.isinf(cmax)
+                res_min_ok = (nmin[r] - inf_min_here) == 0
+                res_max_ok = (nmax[r] - inf_max_here) == 0
+                with np.errstate(invalid="ignore", divide="ignore"):
+                    res_min = smin[r] - np.where(inf_min_here, 0.0, cmin)
+                    res_max = smax[r] - np.where(inf_max_here, 0.0, cmax)
+                    from_u = (self.ru[r] - res_min) / a  # bound on x_j from the upper side
+                    from_l = (self.rl[r] - res_max) / a  # ... from its lower side
+                ok_u = res_min_ok & np.isfinite(self.ru[r])
+                ok_l = res_max_ok & np.isfinite(self.rl[r])
+                # a > 0: from_u is an upper bound, from_l a lower bound; a < 0: swapped.
+                ub_cand = np.where(pos, np.where(ok_u, from_u, np.inf),
+                                   np.where(ok_l, from_l, np.inf))
+                lb_cand = np.where(
+                    pos, np.where(ok_l, from_l, -np.inf), np.where(ok_u, from_u, -np.inf)
+                )
             new_hi = hi.copy()
             new_lo = lo.copy()
             if sub.size == self.a.size:  # every nonzero: per column by reduceat
@@ -264,7 +281,7 @@ class Propagator:
                 lo, hi = new_lo, new_hi
                 break
             lo, hi = new_lo, new_hi
-            rows, sub = self._update_activity(changed, lo, hi, act)
+            rows, sub = self._update_activity(changed, lo, hi, act, finite_box)
             if np.any((nmin[rows] == 0) & (smin[rows] > self.ru[rows] + scale_u[rows])) or np.any(
                 (nmax[rows] == 0) & (smax[rows] < self.rl[rows] - scale_l[rows])
             ):
