@@ -515,6 +515,66 @@ def test_lp_backends_agree_on_random_boxes():
                 assert ra.objective == pytest.approx(rb.objective, rel=1e-7, abs=1e-7)
 
 
+class _CountingHighs:
+    """Delegates to a highspy object and counts its clearSolver calls (cold solves)."""
+
+    def __init__(self, h):
+        self._inner = h
+        self.cleared = 0
+
+    def clearSolver(self):  # noqa: N802 - highspy's name
+        self.cleared += 1
+        return self._inner.clearSolver()
+
+    def __getattr__(self, name):
+        return getattr(self._inner, name)
+
+
+def test_highspy_node_that_fixes_much_of_its_warm_basis_is_solved_cold_to_the_same_optimum():
+    """A child box that fixes >= COLD_START_STALE_MIN basic columns of the parent's basis while
+    a quarter of all columns are fixed goes cold (through HiGHS's presolve); one that fixes
+    few stays warm; both agree with a fresh backend."""
+    pytest.importorskip("highspy")
+    import scipy.sparse as sp
+
+    from milp import relax
+
+    rng = np.random.default_rng(11)
+    # Many rows, so that the stale count stays under COLD_START_SHARE of columns + rows and
+    # only the fixed-share rule can send the child cold.
+    n, mrows = 60, 600
+    A = sp.csr_matrix(rng.random((mrows, n)) * (rng.random((mrows, n)) < 0.05))
+    data = LPData(A, np.full(mrows, -np.inf), np.full(mrows, 10.0), -rng.random(n),
+                  np.zeros(n), np.full(n, 100.0))
+    backend = HighsBackend(data)
+    counting = _CountingHighs(backend._h)
+    backend._h = counting
+    parent = backend.solve(data.col_lower, data.col_upper)
+    basic = np.flatnonzero(parent.warm.basic_columns(backend._hs))
+    assert basic.size >= relax.COLD_START_STALE_MIN
+    cases = []
+    # Many basic columns fixed, with a quarter of all columns: cold.
+    hi = data.col_upper.copy()
+    nonbasic = np.setdiff1d(np.arange(n), basic)
+    stale = basic[: relax.COLD_START_STALE_MIN]
+    assert stale.size <= relax.COLD_START_SHARE * (n + mrows)
+    hi[stale] = 0.0
+    hi[nonbasic[: int(relax.COLD_START_FIXED_SHARE * n)]] = 0.0
+    cases.append((hi, True))
+    # One basic column fixed: warm.
+    hi = data.col_upper.copy()
+    hi[basic[0]] = 0.0
+    cases.append((hi, False))
+    for hi, cold in cases:
+        backend.solve(data.col_lower, data.col_upper)  # hold another basis than the parent's
+        before = counting.cleared
+        child = backend.solve(data.col_lower, hi, warm=parent.warm)
+        assert (counting.cleared > before) == cold
+        fresh = HighsBackend(data).solve(data.col_lower, hi)
+        assert child.status == fresh.status == "optimal"
+        assert child.objective == pytest.approx(fresh.objective, rel=1e-9, abs=1e-9)
+
+
 def test_solution_pool_returns_every_tied_optimum():
     """pool_rel_tol: all three optimal assignments of a one-of-four choice come back, the
     worse one does not, and the optimum is unchanged."""
