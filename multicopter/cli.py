@@ -41,7 +41,8 @@ def build_parser() -> argparse.ArgumentParser:
             if exc.name == f"multicopter.commands.{name}":
                 continue  # not built yet
             raise
-        p = sub.add_parser(name, help=module.HELP, description=module.__doc__)
+        # argparse %-formats help strings: "63 % rise time" would print its action's dict.
+        p = sub.add_parser(name, help=module.HELP.replace("%", "%%"), description=module.__doc__)
         module.add_arguments(p)
         p.set_defaults(_run=module.run)
     return parser
