@@ -555,6 +555,46 @@ def test_milp_picks_the_region_and_the_secant_value(g, g_inv, x_max, n):
             assert on == [region], f"x={xv}"
 
 
+@pytest.mark.parametrize("eps", [0.01, 0.1])
+def test_piecewise_rows_are_those_of_product_and_the_exclusion_rules(eps):
+    """piecewise_linear writes its rule 1, 19a and 19b rows for every region at once (a
+    second spelling, for speed); they must be the rows product(), nonpositive_implies_off()
+    and nonnegative_implies_off() write for the same region on the same columns. (The
+    single rules want ε > 0; piecewise_linear's default ε = 0 only drops the ε terms.)"""
+    model = Model("pwl")
+    x = model.add_column("x", 0.5, 2.0)  # x's lower bound off 0: rule 1's m is not 0
+    y = model.add_column("y", -INF, INF)
+    pw = piecewise_linear(model, x, y, cube, 2.0, 4, name="g", eps=eps)
+    twin = Model("twin")  # the same columns and bounds, rows written by the single rules
+    for col in model.columns():
+        twin.add_column(col.name, col.lower, col.upper, kind=col.kind)
+
+    def rows_of(m: Model, indices: list[int]) -> list[tuple[float, float, dict[int, float]]]:
+        return [(m.row(i).lower, m.row(i).upper, m.row(i).coefficients) for i in indices]
+
+    def assert_same(ours, theirs):
+        assert len(ours) == len(theirs)
+        for (lo, hi, coef), (lo2, hi2, coef2) in zip(ours, theirs, strict=True):
+            assert (lo, hi) == pytest.approx((lo2, hi2), rel=1e-12, abs=1e-12)
+            assert coef.keys() == coef2.keys()
+            for j in coef:
+                assert coef[j] == pytest.approx(coef2[j], rel=1e-12, abs=1e-12)
+
+    tx = twin.var("x")
+    for i in range(4):
+        d, z = twin.var(pw.deltas[i].name), twin.var(pw.zs[i].name)
+        secant = float(pw.slopes[i]) * tx + float(pw.intercepts[i])
+        single = product(twin, z, d, secant, label=f"p{i}")
+        assert_same(rows_of(model, pw.products[i].rows), rows_of(twin, single.rows))
+        assert (pw.products[i].m, pw.products[i].M) == pytest.approx((single.m, single.M))
+        low = nonpositive_implies_off(twin, d, z - float(pw.breakpoints_y[i]), label=f"lo{i}",
+                                      eps=eps)
+        assert_same(rows_of(model, pw.lower_exclusions[i].rows), rows_of(twin, low.rows))
+        high = nonnegative_implies_off(twin, d, z - float(pw.breakpoints_y[i + 1]),
+                                       label=f"hi{i}", eps=eps)
+        assert_same(rows_of(model, pw.upper_exclusions[i].rows), rows_of(twin, high.rows))
+
+
 def test_breakpoints_belong_to_both_neighbouring_regions_by_default():
     """ε = 0 (the default): regions are closed, a breakpoint is feasible in either region and
     both give the same y; the domain's ends are feasible too."""
