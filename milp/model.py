@@ -36,7 +36,7 @@ import gc
 import math
 import operator
 import re
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from enum import StrEnum
@@ -47,6 +47,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .errors import ModelError, SolutionViolationError, UnboundedExpressionError
+from .rowstore import RowStore
 
 INF = math.inf
 
@@ -384,20 +385,8 @@ class Model:
         self._col_desc: list[str] = []
         self._col_group: list[str | None] = []
         self._col_priority: list[int] = []
-        # rows
-        self._row_labels: list[str] = []
-        self._row_index: dict[str, int] = {}
-        # Each row's nonzeros as plain lists: cheaper to append one at a time than arrays,
-        # and concatenated once by matrix().
-        self._row_cols: list[list[int]] = []
-        self._row_vals: list[list[float]] = []
-        self._row_lower: list[float] = []
-        self._row_upper: list[float] = []
-        self._row_prov: list[str] = []
-        self._row_meta: list[dict[str, Any]] = []
-        # A rule's rows may share one meta dict; each row's own "row" entry ("2 of 4") is
-        # kept here and put in when the row is read (see add_rows' ``positions``).
-        self._row_position: list[str | None] = []
+        # rows: numbers in blocks, labels, provenance and meta made on demand (rowstore)
+        self._rows = RowStore()
         # objective
         self._obj: dict[int, float] = {}
         self._obj_constant = 0.0
@@ -417,7 +406,7 @@ class Model:
     @property
     def num_rows(self) -> int:
         """Number of rows."""
-        return len(self._row_labels)
+        return self._rows.count
 
     def add_column(
         self,
@@ -681,7 +670,7 @@ class Model:
         meta: dict[str, Any] | None,
     ) -> int:
         _check_name("row", label)
-        if label in self._row_index:
+        if self._rows.lookup(label) is not None:
             raise ModelError(f"duplicate row label {label!r}: a row with that label already exists")
         n = self.num_columns
         cols = [j for j, a in terms.items() if a != 0.0]
@@ -692,18 +681,9 @@ class Model:
             raise ModelError(f"row {label!r} has a non-finite coefficient")
         if math.isnan(lo) or math.isnan(hi):
             raise ModelError(f"row {label!r} has a NaN right-hand side")
-        i = len(self._row_labels)
-        self._row_labels.append(label)
-        self._row_index[label] = i
-        self._row_cols.append(cols)
-        self._row_vals.append(vals)
-        self._row_lower.append(lo)
-        self._row_upper.append(hi)
-        self._row_prov.append(provenance)
-        self._row_meta.append(dict(meta) if meta else {})
-        self._row_position.append(None)
         self._cache = None
-        return i
+        return self._rows.add_explicit(([cols], [vals], [lo], [hi]), [label], [provenance],
+                                       [dict(meta) if meta else {}], [None])
 
     def add_rows(
         self,
@@ -734,21 +714,92 @@ class Model:
                 == len(metas) == len(positions) == k):
             raise ModelError("add_rows: all arguments must have one entry per row")
         _check_names("row", labels)
-        clash = self._row_index.keys() & labels
-        if clash or len(set(labels)) != k:
-            seen: set[str] = set()
-            for label in labels:
-                if label in self._row_index:
-                    raise ModelError(f"duplicate row label {label!r}: a row with that label "
-                                     "already exists")
-                if label in seen:
-                    raise ModelError(f"duplicate row label {label!r} in the batch")
-                seen.add(label)
+        self._refuse_taken(self._rows.plain_clash(labels))
+        rows = self._clean_lists(cols, vals, lower, upper, lambda r: labels[r])
+        self._cache = None
+        first = self._rows.add_explicit(
+            rows, labels, provenances,
+            metas if None not in metas else [m if m is not None else {} for m in metas],
+            positions)
+        return list(range(first, first + k))
+
+    def add_rule_rows(
+        self,
+        rules: Sequence[str],
+        labels: Sequence[str],
+        counts: Sequence[int],
+        provenances: Sequence[str] | Callable[[int], str],
+        metas: Sequence[dict[str, Any]] | Callable[[int], dict[str, Any]],
+        rows: tuple[Any, ...],
+    ) -> int:
+        """Add the rows of rule items, named on demand; return the first row's index.
+
+        Item i is one application of a rule: it wrote ``counts[i]`` rows. Row k
+        of n of the item labeled L gets the label ``f"{L}.rk"``, the provenance
+        ``"<provenances[i]>; <rules[i]>, row k of n"`` (without the head when it
+        is empty) and the meta ``{"rule": rules[i], "row": "k of n", **metas[i]}``,
+        made when the row is read (see :mod:`milp.rowstore`). ``provenances``
+        and ``metas`` may be functions of i, so that a rule writing thousands of
+        rows formats nothing until it is asked.
+
+        ``rows`` holds the numbers of every item's rows in order: either four
+        lists ``(cols, vals, lower, upper)`` as for :meth:`add_rows`, or five
+        arrays ``(indptr, indices, data, lower, upper)`` in CSR form. The checks
+        are those of :meth:`add_rows`; nothing is added if any fails.
+        """
+        k = len(labels)
+        if not (len(rules) == len(counts) == k) or (
+                not callable(provenances) and len(provenances) != k) or (
+                not callable(metas) and len(metas) != k):
+            raise ModelError("add_rule_rows: rules, labels, counts, provenances and metas "
+                             "must have one entry per item")
+        _check_names("row", labels)
+        taken = self._rows.item_clash(labels, counts)
+        self._refuse_taken(taken)
+
+        def label_of(r: int) -> str:
+            ends = np.cumsum(counts)
+            item = int(np.searchsorted(ends, r, side="right"))
+            return f"{labels[item]}.r{r - int(ends[item]) + int(counts[item]) + 1}"
+
+        total = int(sum(counts))
+        if len(rows) == 4:
+            clean = self._clean_lists(*rows, label_of)
+        elif len(rows) == 5:
+            clean = self._clean_arrays(*rows, label_of)
+        else:
+            raise ModelError("add_rule_rows: rows must be 4 lists or 5 CSR arrays")
+        if len(clean[-1]) != total:
+            raise ModelError(f"add_rule_rows: {len(clean[-1])} rows for {total} counted")
+        self._cache = None
+        return self._rows.add_items(clean, rules, labels, counts, provenances, metas)
+
+    def _refuse_taken(self, label: str | None) -> None:
+        if label is None:
+            return
+        if self._rows.lookup(label) is not None:
+            raise ModelError(f"duplicate row label {label!r}: a row with that label "
+                             "already exists")
+        raise ModelError(f"duplicate row label {label!r} in the batch")
+
+    def _clean_lists(
+        self,
+        cols: Sequence[Sequence[int]],
+        vals: Sequence[Sequence[float]],
+        lower: Sequence[float],
+        upper: Sequence[float],
+        label_of: Callable[[int], str],
+    ) -> tuple[list[list[int]], list[list[float]], list[float], list[float]]:
+        """Rows as lists, checked: columns exist, coefficients finite, lower <= upper.
+
+        Zero coefficients are dropped. Plain-Python checks: C builtins over the
+        flattened lists, much faster than numpy for the two rows of a single rule.
+        """
+        if not len(cols) == len(vals) == len(lower) == len(upper):
+            raise ModelError("rows: cols, vals, lower and upper must have one entry per row")
         n = self.num_columns
         clean_cols = [cs if type(cs) is list else list(cs) for cs in cols]
         clean_vals = [vs if type(vs) is list else list(vs) for vs in vals]
-        # Plain-Python checks: C builtins over the flattened lists, as fast as numpy for
-        # thousands of rows and much faster for the two rows of a single rule.
         if 0.0 in chain.from_iterable(clean_vals):  # zero coefficients stay out of their rows
             for r in [r for r, vs in enumerate(clean_vals) if 0.0 in vs]:
                 vs = clean_vals[r]
@@ -756,52 +807,74 @@ class Model:
                 clean_vals[r] = [a for a in vs if a != 0.0]
         flat_cols = list(chain.from_iterable(clean_cols))
         if flat_cols and (min(flat_cols) < 0 or max(flat_cols) >= n):
-            bad = next(lab for lab, cs in zip(labels, clean_cols, strict=True)
-                       if cs and (min(cs) < 0 or max(cs) >= n))
-            raise ModelError(f"row {bad!r} refers to a column that does not exist")
+            bad = next(r for r, cs in enumerate(clean_cols) if cs and (min(cs) < 0 or max(cs) >= n))
+            raise ModelError(f"row {label_of(bad)!r} refers to a column that does not exist")
         if not all(map(math.isfinite, chain.from_iterable(clean_vals))):
-            bad = next(lab for lab, vs in zip(labels, clean_vals, strict=True)
+            bad = next(r for r, vs in enumerate(clean_vals)
                        if not all(math.isfinite(a) for a in vs))
-            raise ModelError(f"row {bad!r} has a non-finite coefficient")
+            raise ModelError(f"row {label_of(bad)!r} has a non-finite coefficient")
         lo_list, hi_list = list(map(float, lower)), list(map(float, upper))
         if not all(map(operator.le, lo_list, hi_list)):  # also false for a NaN side
-            k_bad = next(i for i, (lo, hi) in enumerate(zip(lo_list, hi_list, strict=True))
-                         if not lo <= hi)
-            raise ModelError(f"row {labels[k_bad]!r} has bounds [{lower[k_bad]}, {upper[k_bad]}]")
-        first = self.num_rows
-        self._row_index.update(zip(labels, range(first, first + k), strict=True))
-        self._row_labels.extend(labels)
-        self._row_cols.extend(clean_cols)
-        self._row_vals.extend(clean_vals)
-        self._row_lower.extend(lo_list)
-        self._row_upper.extend(hi_list)
-        self._row_prov.extend(provenances)
-        self._row_meta.extend(metas if None not in metas else
-                              [m if m is not None else {} for m in metas])
-        self._row_position.extend(positions)
-        self._cache = None
-        return list(range(first, first + k))
+            bad = next(i for i, (lo, hi) in enumerate(zip(lo_list, hi_list, strict=True))
+                       if not lo <= hi)
+            raise ModelError(f"row {label_of(bad)!r} has bounds [{lower[bad]}, {upper[bad]}]")
+        return clean_cols, clean_vals, lo_list, hi_list
+
+    def _clean_arrays(
+        self,
+        indptr: np.ndarray,
+        indices: np.ndarray,
+        data: np.ndarray,
+        lower: np.ndarray,
+        upper: np.ndarray,
+        label_of: Callable[[int], str],
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Rows in CSR form, checked as :meth:`_clean_lists` checks lists."""
+        indptr = np.asarray(indptr, dtype=np.int64)
+        indices = np.asarray(indices, dtype=np.int64)
+        data = np.asarray(data, dtype=float)
+        lower = np.asarray(lower, dtype=float)
+        upper = np.asarray(upper, dtype=float)
+        k = len(lower)
+        if (indptr.shape != (k + 1,) or upper.shape != (k,) or indptr[0] != 0
+                or indptr[-1] != len(indices) or len(indices) != len(data)
+                or np.any(np.diff(indptr) < 0)):
+            raise ModelError("rows: indptr, indices, data, lower and upper do not form CSR rows")
+        row_of = np.repeat(np.arange(k), np.diff(indptr))
+        bad = np.flatnonzero((indices < 0) | (indices >= self.num_columns))
+        if bad.size:
+            raise ModelError(f"row {label_of(int(row_of[bad[0]]))!r} refers to a column that "
+                             "does not exist")
+        bad = np.flatnonzero(~np.isfinite(data))
+        if bad.size:
+            raise ModelError(f"row {label_of(int(row_of[bad[0]]))!r} has a non-finite "
+                             "coefficient")
+        bad = np.flatnonzero(~(lower <= upper))  # also true for a NaN side
+        if bad.size:
+            r = int(bad[0])
+            raise ModelError(f"row {label_of(r)!r} has bounds [{lower[r]}, {upper[r]}]")
+        zero = data == 0.0
+        if zero.any():  # zero coefficients stay out of their rows
+            keep = ~zero
+            indptr = np.concatenate([[0], np.cumsum(np.bincount(row_of[keep], minlength=k))])
+            indices, data = indices[keep], data[keep]
+        return indptr, indices, data, lower, upper
 
     def row(self, label_or_index: str | int) -> Row:
         """A row's record (label, bounds, coefficients, provenance, meta)."""
         i = self.row_index(label_or_index) if isinstance(label_or_index, str) else label_or_index
+        if not 0 <= i < self._rows.count:
+            raise ModelError(f"no row with index {i}")
+        cols, vals, lo, hi = self._rows.numbers(i)
         return Row(
             i,
-            self._row_labels[i],
-            self._row_lower[i],
-            self._row_upper[i],
-            dict(zip(self._row_cols[i], self._row_vals[i], strict=True)),
-            self._row_prov[i],
-            self._meta(i),
+            self._rows.label(i),
+            lo,
+            hi,
+            dict(zip(cols, vals, strict=True)),
+            self._rows.provenance(i),
+            self._rows.meta(i),
         )
-
-    def _meta(self, i: int) -> dict[str, Any]:
-        meta, position = self._row_meta[i], self._row_position[i]
-        if position is None:
-            return meta
-        own = meta.copy()
-        own["row"] = position
-        return own
 
     def rows(self) -> list[Row]:
         """Every row's record, in index order."""
@@ -809,24 +882,37 @@ class Model:
 
     def has_row(self, label: str) -> bool:
         """Whether a row with this label exists."""
-        return label in self._row_index
+        return self._rows.lookup(label) is not None
 
     def existing_rows(self, labels: Iterable[str]) -> list[str]:
         """Those of ``labels`` that are already row labels, in the order given."""
-        index = self._row_index
-        return [label for label in labels if label in index]
+        lookup = self._rows.lookup
+        return [label for label in labels if lookup(label) is not None]
+
+    def taken_rule_row(self, labels: Sequence[str], counts: Sequence[int]) -> str | None:
+        """The first row label that rule items ``labels`` of ``counts`` rows would write
+        (``f"{L}.r{k}"``, see :meth:`add_rule_rows`) and that exists or repeats, else None."""
+        return self._rows.item_clash(labels, counts)
 
     def row_index(self, label: str) -> int:
         """Row index of a row label."""
-        try:
-            return self._row_index[label]
-        except KeyError:
-            raise ModelError(f"unknown row {label!r}") from None
+        i = self._rows.lookup(label)
+        if i is None:
+            raise ModelError(f"unknown row {label!r}")
+        return i
+
+    def row_label(self, index: int) -> str:
+        """Row label of a row index."""
+        return self._rows.label(index)
+
+    def row_provenance(self, index: int) -> str:
+        """Provenance of a row index (which rule or equation wrote it)."""
+        return self._rows.provenance(index)
 
     @property
     def row_labels(self) -> list[str]:
         """All row labels, in index order."""
-        return list(self._row_labels)
+        return list(self._rows.labels())
 
     def rows_of_column(self, var: Var | str | int) -> list[int]:
         """Indices of the rows in which a column has a nonzero coefficient."""
@@ -920,12 +1006,9 @@ class Model:
         if self._cache is not None:
             return self._cache
         n, m = self.num_columns, self.num_rows
-        lengths = np.fromiter(map(len, self._row_cols), dtype=np.int64, count=m)
+        lengths, indices, data, row_lower, row_upper = self._rows.csr()
         indptr = np.zeros(m + 1, dtype=np.int64)
         np.cumsum(lengths, out=indptr[1:])
-        nnz = int(indptr[-1])
-        indices = np.fromiter(chain.from_iterable(self._row_cols), dtype=np.int64, count=nnz)
-        data = np.fromiter(chain.from_iterable(self._row_vals), dtype=float, count=nnz)
         A = sp.csr_matrix((data, indices, indptr), shape=(m, n))
         A.sum_duplicates()
         c = np.zeros(n)
@@ -942,8 +1025,8 @@ class Model:
         integrality = np.array([k is not Kind.CONTINUOUS for k in self._col_kind], dtype=np.int8)
         self._cache = MatrixForm(
             A=A,
-            row_lower=np.array(self._row_lower, dtype=float),
-            row_upper=np.array(self._row_upper, dtype=float),
+            row_lower=np.array(row_lower, dtype=float),
+            row_upper=np.array(row_upper, dtype=float),
             c=c,
             c0=self._obj_constant,
             Q=Q,
@@ -951,7 +1034,7 @@ class Model:
             col_upper=np.array(self._col_upper, dtype=float),
             integrality=integrality,
             col_names=list(self._col_names),
-            row_names=list(self._row_labels),
+            row_names=list(self._rows.labels()),
             maximize=self.maximize,
             priority=(np.array(self._col_priority, dtype=np.int64)
                       if any(self._col_priority) else None),
@@ -1044,8 +1127,9 @@ class Model:
             scale = tol * np.maximum(1.0, np.abs(np.where(np.isfinite(bound), bound, 0.0)))
             bad = np.flatnonzero(arr > scale)
             for i in bad:
-                prov = f" ({self._row_prov[i]})" if self._row_prov[i] else ""
-                out.append((f"row {self._row_labels[i]}{prov}", float(arr[i]), float(arr[i])))
+                provenance = self._rows.provenance(i)
+                prov = f" ({provenance})" if provenance else ""
+                out.append((f"row {self._rows.label(i)}{prov}", float(arr[i]), float(arr[i])))
         for arr, bound, word in (
             (x - mf.col_upper, mf.col_upper, "upper"),
             (mf.col_lower - x, mf.col_lower, "lower"),
@@ -1076,10 +1160,12 @@ class Model:
     def big_m_values(self) -> list[tuple[str, str, float]]:
         """Every big-M constant the rules recorded: ``(row label, provenance, value)``."""
         out = []
-        for i, meta in enumerate(self._row_meta):
+        rows = self._rows
+        for i in range(rows.count):
+            meta = rows.meta(i)
             for key in ("M", "m", "M_tilde", "m_tilde"):
                 if key in meta and meta[key] is not None:
-                    out.append((self._row_labels[i], self._row_prov[i], float(meta[key])))
+                    out.append((rows.label(i), rows.provenance(i), float(meta[key])))
         return out
 
     def __repr__(self) -> str:

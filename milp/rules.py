@@ -228,12 +228,6 @@ def _range_of(
     return m, M, "caller"
 
 
-def _check_free_labels(model: Model, labels: Sequence[str], context: str) -> None:
-    taken = model.existing_rows(labels)
-    if taken:
-        raise ModelError(f"{context}: row label {taken[0]!r} already exists")
-
-
 @dataclass
 class _RowSpec:
     expr: LinExpr
@@ -306,26 +300,13 @@ def _write_columns(
     Item i (a rule applied once) wrote ``counts[i]`` rows, given item by item in
     ``cols``, ``vals``, ``lower``, ``upper``. Row k of n of the item labeled L
     is ``f"{L}.r{k}"``, its provenance ``"<provenance>; <rule>, row k of n"``
-    and its meta ``{"rule": rule, "row": "k of n", **meta}``. Returns each item's
-    row indices. add_rows checks every label (and writes nothing) before the
-    first row goes in.
+    and its meta ``{"rule": rule, "row": "k of n", **meta}`` (made when read:
+    :meth:`milp.model.Model.add_rule_rows`). Returns each item's row indices.
+    Every label is checked (and nothing written) before the first row goes in.
     """
-    spans = [(rule, label, f"{prov}; {rule}, row " if prov else f"{rule}, row ",
-              {"rule": rule, "row": "", **meta}, n)
-             for rule, label, prov, meta, n in zip(rules, labels, provenances, metas, counts,
-                                                   strict=True)]
-    where = {n: [f"{k} of {n}" for k in range(1, n + 1)] for n in set(counts)}
-    row_labels = [f"{label}.r{k}" for _, label, _, _, n in spans for k in range(1, n + 1)]
-    provs = [head + pos for _, _, head, _, n in spans for pos in where[n]]
-    row_positions = [pos for *_, n in spans for pos in where[n]]
-    # one meta dict shared by an item's rows; add_rows keeps each row's own "row" entry
-    row_metas = [meta for _, _, _, meta, n in spans for _ in range(n)]
-    if len(cols) != len(row_labels):
-        raise ModelError(f"internal: {len(cols)} rows for {len(row_labels)} labels")
-    first = model.add_rows(cols, vals, lower, upper, labels=row_labels, provenances=provs,
-                           metas=row_metas, positions=row_positions)[0] if row_labels \
-        else model.num_rows
-    out, at = [], first
+    at = model.add_rule_rows(rules, labels, counts, provenances, metas,
+                             (cols, vals, lower, upper))
+    out = []
     for n in counts:
         out.append(list(range(at, at + n)))
         at += n
@@ -825,11 +806,34 @@ class PiecewiseLinear:
     deltas: list[Var]
     zs: list[Var]
     eps: float
-    products: list[RuleRows]
-    lower_exclusions: list[RuleRows]
-    upper_exclusions: list[RuleRows]
     one_hot: RuleRows
     total: RuleRows
+    # (products, lower exclusions, upper exclusions), made when first read: an
+    # approximation of a thousand regions would otherwise make 3,000 records nobody reads
+    _make_rule_rows: Callable[[], tuple[list[RuleRows], list[RuleRows], list[RuleRows]]] = \
+        field(repr=False, compare=False)
+    _rule_rows: tuple[list[RuleRows], list[RuleRows], list[RuleRows]] | None = \
+        field(default=None, init=False, repr=False, compare=False)
+
+    def _regions(self) -> tuple[list[RuleRows], list[RuleRows], list[RuleRows]]:
+        if self._rule_rows is None:
+            self._rule_rows = self._make_rule_rows()
+        return self._rule_rows
+
+    @property
+    def products(self) -> list[RuleRows]:
+        """Rule 1 for each zᵢ."""
+        return self._regions()[0]
+
+    @property
+    def lower_exclusions(self) -> list[RuleRows]:
+        """Rule 19a [zᵢ ≤ y_{i−1}] → [δᵢ = 0] for each region."""
+        return self._regions()[1]
+
+    @property
+    def upper_exclusions(self) -> list[RuleRows]:
+        """Rule 19b [zᵢ ≥ yᵢ] → [δᵢ = 0] for each region."""
+        return self._regions()[2]
 
     @property
     def n_regions(self) -> int:
@@ -1079,10 +1083,16 @@ def piecewise_linear(
         )
 
     # Every label is checked before the first column or row is added, so that
-    # a clash leaves the model as it was.
-    labels = [f"{name}.z{i}.r{k}" for i in range(1, n_regions + 1) for k in range(1, 5)]
-    labels += [f"{name}.{side}{i}.r1" for i in range(1, n_regions + 1) for side in ("lo", "hi")]
-    _check_free_labels(model, [*labels, f"{name}.onehot", f"{name}.sum"], name)
+    # a clash leaves the model as it was. Items in the paper's order: every product
+    # (rule 1, 4 rows), then each region's two exclusions (rules 19a and 19b, 1 row each).
+    js = range(1, n_regions + 1)
+    item_labels = [f"{name}.z{j}" for j in js]
+    item_labels += [lab for j in js for lab in (f"{name}.lo{j}", f"{name}.hi{j}")]
+    item_counts = [4] * n_regions + [1] * (2 * n_regions)
+    taken = model.taken_rule_row(item_labels, item_counts)
+    taken = taken or next(iter(model.existing_rows([f"{name}.onehot", f"{name}.sum"])), None)
+    if taken is not None:
+        raise ModelError(f"{name}: row label {taken!r} already exists")
 
     # Rule 1's bounds of each secant over x's column bounds fix the z bounds. The
     # secants are increasing, so this is bounds_of(aᵢx + kᵢ) for every region at once.
@@ -1145,9 +1155,6 @@ def piecewise_linear(
 
     base = f"{provenance}; " if provenance else ""
     base += f"nonlinear function approximation {name}"
-    # The same rows as product(), nonpositive_implies_off() and nonnegative_implies_off()
-    # region by region, written in one batch: an approximation has thousands of rows.
-    x_sources = {x.name: (x_lo, x_hi)}
     z_bounds = [model.bounds(z) for z in zs]
     z_lo = np.array([b[0] for b in z_bounds])
     z_hi = np.array([b[1] for b in z_bounds])
@@ -1157,65 +1164,69 @@ def piecewise_linear(
     m1, M1 = secant_lo, secant_hi
     m_lo, M_lo = _cleaned(z_lo - ys[:-1], tiny), _cleaned(z_hi - ys[:-1], tiny)
     m_hi, M_hi = _cleaned(z_lo - ys[1:], tiny), _cleaned(z_hi - ys[1:], tiny)
-    d_idx = np.array([v.index for v in deltas], dtype=float)
-    z_idx = np.array([v.index for v in zs], dtype=float)
-    one, x_idx = np.ones(n_regions), np.full(n_regions, float(x.index))
-    neg_inf = [-_INF] * n_regions
-
-    def columns(*arrays: np.ndarray, integer: bool = False) -> list[list[Any]]:
-        stacked = np.column_stack(arrays)
-        return (stacked.astype(np.int64) if integer else stacked).tolist()
-
     # The rows of product(), nonpositive_implies_off() and nonnegative_implies_off()
     # (_rule1_rows, _rule19a_row, _rule19b_row for f = aᵢx + kᵢ and zᵢ − y), every
-    # region at once: an approximation has thousands of rows.
-    r1 = (columns(d_idx, z_idx, integer=True), columns(-M1, one), neg_inf, [0.0] * n_regions)
-    r2 = (columns(d_idx, z_idx, integer=True), columns(m1, -one), neg_inf, [0.0] * n_regions)
-    r3 = (columns(d_idx, z_idx, x_idx, integer=True), columns(-m1, one, -slopes), neg_inf,
-          (-m1 + intercepts).tolist())
-    r4 = (columns(d_idx, z_idx, x_idx, integer=True), columns(M1, -one, slopes), neg_inf,
-          (M1 - intercepts).tolist())
-    lo_row = (columns(z_idx, d_idx, integer=True), columns(-one, eps - np.array(m_lo)),
-              neg_inf, (-np.array(m_lo) - ys[:-1]).tolist())
-    hi_row = (columns(z_idx, d_idx, integer=True), columns(one, np.array(M_hi) + eps),
-              neg_inf, (np.array(M_hi) + ys[1:]).tolist())
+    # region at once, in CSR form: an approximation has thousands of rows.
+    d_idx = np.array([v.index for v in deltas], dtype=np.int64)
+    z_idx = np.array([v.index for v in zs], dtype=np.int64)
+    x_idx = np.full(n_regions, x.index, dtype=np.int64)
+    one = np.ones(n_regions)
+    # region by region: r1 [d, z], r2 [d, z], r3 [d, z, x], r4 [d, z, x]
+    product_cols = np.column_stack([d_idx, z_idx, d_idx, z_idx, d_idx, z_idx, x_idx,
+                                    d_idx, z_idx, x_idx])
+    product_vals = np.column_stack([-M1, one, m1, -one, -m1, one, -slopes, M1, -one, slopes])
+    product_upper = np.column_stack([0.0 * one, 0.0 * one, -m1 + intercepts, M1 - intercepts])
+    # then region by region: lo [z, d], hi [z, d]
+    exclusion_cols = np.column_stack([z_idx, d_idx, z_idx, d_idx])
+    exclusion_vals = np.column_stack([-one, eps - np.array(m_lo), one, np.array(M_hi) + eps])
+    exclusion_upper = np.column_stack([-np.array(m_lo) - ys[:-1], np.array(M_hi) + ys[1:]])
+    lengths = np.concatenate([np.tile([2, 2, 3, 3], n_regions), np.full(2 * n_regions, 2)])
+    indptr = np.zeros(len(lengths) + 1, dtype=np.int64)
+    np.cumsum(lengths, out=indptr[1:])
+    upper = np.concatenate([product_upper.ravel(), exclusion_upper.ravel()])
+    csr = (indptr, np.concatenate([product_cols.ravel(), exclusion_cols.ravel()]),
+           np.concatenate([product_vals.ravel(), exclusion_vals.ravel()]),
+           np.full(len(upper), -_INF), upper)
 
-    def interleave(*parts: tuple[list[Any], ...]) -> list[list[Any]]:
-        # [p1[0] region 1, p2[0] region 1, …, p1[0] region 2, …] for each of the 4 fields
-        return [[row for rows in zip(*(p[f] for p in parts), strict=True) for row in rows]
-                for f in range(4)]
-
-    products_rows = interleave(r1, r2, r3, r4)
-    exclusion_rows = interleave(lo_row, hi_row)
     ia = "interval arithmetic"
     m1l, M1l = m1.tolist(), M1.tolist()
-    z_sources = [{z.name: zb} for z, zb in zip(zs, z_bounds, strict=True)]
-    js = range(1, n_regions + 1)
-    # Rows in the paper's order: every product, then each region's two exclusions.
-    written = _write_columns(
-        model,
+    names = [z.name for z in zs]
+
+    def provenance_of(item: int) -> str:
+        if item < n_regions:
+            j = item + 1
+            return f"{base}, z{j} = δ{j}·(a{j}·x + k{j})"
+        j, side = divmod(item - n_regions, 2)
+        j += 1
+        if side == 0:
+            return f"{base}, [z{j} <= y{j - 1}] -> [δ{j} = 0]"
+        return f"{base}, [z{j} >= y{j}] -> [δ{j} = 0]"
+
+    def meta_of(item: int) -> dict[str, Any]:
+        if item < n_regions:
+            return {"m": m1l[item], "M": M1l[item], "sources": {x.name: (x_lo, x_hi)},
+                    "bounds_from": ia}
+        i, side = divmod(item - n_regions, 2)
+        m, M = (m_lo[i], M_lo[i]) if side == 0 else (m_hi[i], M_hi[i])
+        return {"m": m, "M": M, "eps": eps, "sources": {names[i]: z_bounds[i]},
+                "bounds_from": ia}
+
+    first = model.add_rule_rows(
         ["rule 1"] * n_regions + ["rule 19a", "rule 19b"] * n_regions,
-        [f"{name}.z{j}" for j in js]
-        + [lab for j in js for lab in (f"{name}.lo{j}", f"{name}.hi{j}")],
-        [f"{base}, z{j} = δ{j}·(a{j}·x + k{j})" for j in js]
-        + [p for j in js for p in (f"{base}, [z{j} <= y{j - 1}] -> [δ{j} = 0]",
-                                   f"{base}, [z{j} >= y{j}] -> [δ{j} = 0]")],
-        [{"m": m, "M": M, "sources": x_sources, "bounds_from": ia}
-         for m, M in zip(m1l, M1l, strict=True)]
-        + [meta for i in range(n_regions) for meta in (
-            {"m": m_lo[i], "M": M_lo[i], "eps": eps, "sources": z_sources[i],
-             "bounds_from": ia},
-            {"m": m_hi[i], "M": M_hi[i], "eps": eps, "sources": z_sources[i],
-             "bounds_from": ia})],
-        [4] * n_regions + [1] * (2 * n_regions),
-        *(a + b for a, b in zip(products_rows, exclusion_rows, strict=True)),
-    )
-    products = [RuleRows("rule 1", written[i], m1l[i], M1l[i], x_sources, {"bounds_from": ia})
-                for i in range(n_regions)]
-    lower = [RuleRows("rule 19a", written[n_regions + 2 * i], m_lo[i], M_lo[i], z_sources[i],
-                      {"bounds_from": ia, "eps": eps}) for i in range(n_regions)]
-    upper = [RuleRows("rule 19b", written[n_regions + 2 * i + 1], m_hi[i], M_hi[i],
-                      z_sources[i], {"bounds_from": ia, "eps": eps}) for i in range(n_regions)]
+        item_labels, item_counts, provenance_of, meta_of, csr)
+
+    def rule_rows() -> tuple[list[RuleRows], list[RuleRows], list[RuleRows]]:
+        x_sources = {x.name: (x_lo, x_hi)}
+        at = first + 4 * n_regions
+        products = [RuleRows("rule 1", list(range(first + 4 * i, first + 4 * i + 4)), m1l[i],
+                             M1l[i], x_sources, {"bounds_from": ia}) for i in range(n_regions)]
+        lower = [RuleRows("rule 19a", [at + 2 * i], m_lo[i], M_lo[i], {names[i]: z_bounds[i]},
+                          {"bounds_from": ia, "eps": eps}) for i in range(n_regions)]
+        upper = [RuleRows("rule 19b", [at + 2 * i + 1], m_hi[i], M_hi[i],
+                          {names[i]: z_bounds[i]}, {"bounds_from": ia, "eps": eps})
+                 for i in range(n_regions)]
+        return products, lower, upper
+
     one_hot = _single_row(
         model,
         "one-hot",
@@ -1252,11 +1263,9 @@ def piecewise_linear(
         deltas=deltas,
         zs=zs,
         eps=eps,
-        products=products,
-        lower_exclusions=lower,
-        upper_exclusions=upper,
         one_hot=one_hot,
         total=total,
+        _make_rule_rows=rule_rows,
     )
 
 
