@@ -566,6 +566,31 @@ class Model:
         self._col_lower[j], self._col_upper[j] = lower, upper
         self._cache = None
 
+    def set_column_bounds(
+        self, vars_: Sequence[Var], lower: Sequence[float], upper: Sequence[float]
+    ) -> None:
+        """Change many columns' bounds at once (the batch form of :meth:`set_bounds`).
+
+        Nothing changes if any pair has lower > upper (or a NaN).
+        """
+        lo_list, hi_list = list(map(float, lower)), list(map(float, upper))
+        if not len(vars_) == len(lo_list) == len(hi_list):
+            raise ModelError("set_column_bounds: vars, lower and upper must have one entry each")
+        if not all(map(operator.le, lo_list, hi_list)):
+            k = next(k for k, (lo, hi) in enumerate(zip(lo_list, hi_list, strict=True))
+                     if not lo <= hi)
+            raise ModelError(f"column {self._col_names[self._j(vars_[k])]!r}: lower bound "
+                             f"{lo_list[k]} above upper bound {hi_list[k]}")
+        col_lower, col_upper = self._col_lower, self._col_upper
+        for v, lo, hi in zip(map(self._j, vars_), lo_list, hi_list, strict=True):
+            col_lower[v], col_upper[v] = lo, hi
+        self._cache = None
+
+    def kinds(self, vars_: Iterable[Var | str | int]) -> list[Kind]:
+        """The kinds of many columns (see :meth:`kind`)."""
+        kind = self._col_kind
+        return [kind[j] for j in map(self._j, vars_)]
+
     def add_structure(self, kind: str, **data: Any) -> None:
         """Record a structure that rows already encode, for a solver to exploit.
 

@@ -149,15 +149,18 @@ class _Items:
     def extendable(self) -> bool:
         return not (callable(self.provenances) or callable(self.metas))
 
-    def extend(self, rules: list[str], labels: list[str], counts: list[int],
-               provenances: Sequence[str], metas: Sequence[dict[str, Any]]) -> None:
+    def extend(self, rules: Sequence[str], labels: Sequence[str], counts: Sequence[int],
+               provenances: Sequence[str], metas: Sequence[dict[str, Any]]) -> int:
+        """Append items; returns the number of rows they add."""
         self.rules += rules
         self.labels += labels
         self.counts += counts
-        self.provenances += list(provenances)  # type: ignore[operator]
-        self.metas += list(metas)  # type: ignore[operator]
-        self.rows += sum(counts)
+        self.provenances += provenances  # type: ignore[operator]
+        self.metas += metas  # type: ignore[operator]
+        added = counts[0] if len(counts) == 1 else sum(counts)
+        self.rows += added
         self._firsts = None
+        return added
 
     def where(self, r: int) -> tuple[int, int]:
         """(item, position k ≥ 1) of the chunk's row r."""
@@ -241,8 +244,12 @@ class RowStore:
 
     def item_clash(self, labels: Sequence[str], counts: Sequence[int]) -> str | None:
         """The first row label these rule items would write that exists (or repeats)."""
-        if (len(set(labels)) == len(labels) and not (self._items.keys() & labels)
-                and not (self._plain_items & set(labels))):
+        items, plain_items = self._items, self._plain_items
+        if len(labels) == 1:
+            if labels[0] not in items and labels[0] not in plain_items:
+                return None
+        elif (len(set(labels)) == len(labels) and not (items.keys() & labels)
+                and (not plain_items or plain_items.isdisjoint(labels))):
             return None
         seen: set[str] = set()
         for label, n in zip(labels, counts, strict=True):
@@ -262,15 +269,13 @@ class RowStore:
 
     # -- writing ---------------------------------------------------------------------
 
-    def _open_lists(self) -> _ListRows:
-        if not self._numeric or not isinstance(self._numeric[-1], _ListRows):
-            self._numeric.append(_ListRows())
-            self._numeric_starts.append(self.count)
-        return self._numeric[-1]  # type: ignore[return-value]
-
     def _put_numbers(self, rows: tuple[Any, ...]) -> None:
         if len(rows) == 4:
-            lists = self._open_lists()
+            lists = self._numeric[-1] if self._numeric else None
+            if type(lists) is not _ListRows:
+                lists = _ListRows()
+                self._numeric.append(lists)
+                self._numeric_starts.append(self.count)
             cols, vals, lower, upper = rows
             lists.cols += cols
             lists.vals += vals
@@ -316,23 +321,25 @@ class RowStore:
     ) -> int:
         """Rule items (checked by the caller); ``rows`` is 4 lists or 5 CSR arrays."""
         first = self.count
-        total = sum(counts)
         self._put_numbers(rows)
-        rules, labels, counts = list(rules), list(labels), list(counts)
         last = self._words[-1] if self._words else None
-        if (isinstance(last, _Items) and last.extendable() and not callable(provenances)
+        if (type(last) is _Items and last.extendable() and not callable(provenances)
                 and not callable(metas)):
-            last.extend(rules, labels, counts, provenances, metas)  # type: ignore[arg-type]
+            total = last.extend(rules, labels, counts, provenances, metas)  # type: ignore[arg-type]
         else:
-            self._words.append(_Items(rules, labels, counts,
+            total = sum(counts)
+            self._words.append(_Items(list(rules), list(labels), list(counts),
                                       provenances if callable(provenances) else list(provenances),
                                       metas if callable(metas) else list(metas), total))
             self._words_starts.append(first)
-        at = first
         items = self._items
-        for label, n in zip(labels, counts, strict=True):
-            items[label] = (at, n)
-            at += n
+        if len(labels) == 1:
+            items[labels[0]] = (first, total)
+        else:
+            at = first
+            for label, n in zip(labels, counts, strict=True):
+                items[label] = (at, n)
+                at += n
         self.count += total
         self._labels = None
         return first

@@ -190,8 +190,10 @@ def _check_deltas(model: Model, deltas: Sequence[Var], argname: str = "deltas") 
     deltas = list(deltas)
     if not deltas:
         raise ModelError(f"{argname} must hold at least one boolean column")
-    for i, d in enumerate(deltas):
-        _check_boolean(model, d, f"{argname}[{i}]")
+    if not (all(type(d) is Var for d in deltas)
+            and all(k is Kind.BINARY for k in model.kinds(deltas))):
+        for i, d in enumerate(deltas):  # finds the offender and says what it is
+            _check_boolean(model, d, f"{argname}[{i}]")
     if len({d.index for d in deltas}) != len(deltas):
         raise ModelError(f"{argname} lists the same column twice")
     return deltas
@@ -254,63 +256,18 @@ def _write(
     specs: Sequence[_RowSpec | _Raw],
     meta: dict[str, Any],
 ) -> list[int]:
-    """Write ``specs`` as rows ``f"{label}.r1"`` … with provenance and meta.
+    """Write ``specs`` as one rule item: rows ``f"{label}.r1"`` … with provenance and meta.
 
-    All labels are checked before the first row is written, so that a
-    failing rule leaves the model as it was.
+    Row k of n gets the provenance ``"<provenance>; <rule>, row k of n"`` and the
+    meta ``{"rule": rule, "row": "k of n", **meta}``, made when the row is read
+    (:meth:`milp.model.Model.add_rule_rows`). All labels are checked before the
+    first row is written, so that a failing rule leaves the model as it was.
     """
-    return _write_many(model, [(rule, label, provenance, specs, meta)])[0]
-
-
-def _write_many(
-    model: Model,
-    items: Sequence[tuple[str, str, str, Sequence[_RowSpec | _Raw], dict[str, Any]]],
-) -> list[list[int]]:
-    """Several rules' rows in one batch (see :meth:`milp.model.Model.add_rows`).
-
-    Each item is (rule, label, provenance, specs, meta); returns each item's row indices.
-    """
-    raw = [[_raw(sp) if type(sp) is _RowSpec else sp for sp in item[3]] for item in items]
-    flat = [r for rows in raw for r in rows]
-    return _write_columns(
-        model,
-        [item[0] for item in items],
-        [item[1] for item in items],
-        [item[2] for item in items],
-        [item[4] for item in items],
-        [len(rows) for rows in raw],
-        [r[0] for r in flat], [r[1] for r in flat], [r[2] for r in flat], [r[3] for r in flat],
-    )
-
-
-def _write_columns(
-    model: Model,
-    rules: Sequence[str],
-    labels: Sequence[str],
-    provenances: Sequence[str],
-    metas: Sequence[dict[str, Any]],
-    counts: Sequence[int],
-    cols: list[list[int]],
-    vals: list[list[float]],
-    lower: list[float],
-    upper: list[float],
-) -> list[list[int]]:
-    """The one place where a rule's rows get their labels, provenance and meta.
-
-    Item i (a rule applied once) wrote ``counts[i]`` rows, given item by item in
-    ``cols``, ``vals``, ``lower``, ``upper``. Row k of n of the item labeled L
-    is ``f"{L}.r{k}"``, its provenance ``"<provenance>; <rule>, row k of n"``
-    and its meta ``{"rule": rule, "row": "k of n", **meta}`` (made when read:
-    :meth:`milp.model.Model.add_rule_rows`). Returns each item's row indices.
-    Every label is checked (and nothing written) before the first row goes in.
-    """
-    at = model.add_rule_rows(rules, labels, counts, provenances, metas,
-                             (cols, vals, lower, upper))
-    out = []
-    for n in counts:
-        out.append(list(range(at, at + n)))
-        at += n
-    return out
+    raw = [_raw(sp) if type(sp) is _RowSpec else sp for sp in specs]
+    at = model.add_rule_rows([rule], [label], [len(raw)], [provenance], [meta],
+                             ([r[0] for r in raw], [r[1] for r in raw], [r[2] for r in raw],
+                              [r[3] for r in raw]))
+    return list(range(at, at + len(raw)))
 
 
 def _rule1_rows(z: int, d: int, f: LinExpr, m: float, M: float) -> list[_Raw]:
@@ -734,9 +691,10 @@ def conditional_equality(
     rule = "conditional equality"
     _check_label(label)
     deltas = _check_deltas(model, deltas)
-    d = _affine(LinExpr.of(lhs) - LinExpr.of(f), "lhs - f")
-    _check_absent(_affine(lhs, "lhs"), deltas, "lhs", model)
-    _check_absent(_affine(f, "f"), deltas, "f", model)
+    e_lhs, e_f = _affine(lhs, "lhs"), _affine(f, "f")
+    _check_absent(e_lhs, deltas, "lhs", model)
+    _check_absent(e_f, deltas, "f", model)
+    d = _affine(e_lhs - e_f, "lhs - f")
     names = " ∧ ".join(v.name for v in deltas)
     m, M, origin = _range_of(model, d, bounds, f"{rule} [{names}] -> [lhs = f(x)]")
     sources = _sources(model, d)
@@ -943,14 +901,15 @@ def _breakpoints(
     xs = np.empty(n_regions + 1)
     xs[0], xs[-1] = 0.0, x_max
     ys[-1] = g1
-    for k in range(1, n_regions):
-        if g_inverse is not None:
-            xs[k] = float(g_inverse(float(ys[k])))
-            if not abs(float(g(xs[k])) - ys[k]) <= 1e-9 * max(1.0, abs(ys[k])):
-                raise ModelError(
-                    f"{name}: g_inverse({ys[k]}) = {xs[k]} but g of that is {g(xs[k])}"
-                )
-        else:
+    if g_inverse is not None and n_regions > 1:
+        inner = ys[1:-1]
+        xs[1:-1] = _on_grid(g_inverse, inner)
+        off = ~(np.abs(_on_grid(g, xs[1:-1]) - inner) <= 1e-9 * np.maximum(1.0, np.abs(inner)))
+        if off.any():
+            k = int(np.flatnonzero(off)[0]) + 1
+            raise ModelError(f"{name}: g_inverse({ys[k]}) = {xs[k]} but g of that is {g(xs[k])}")
+    elif g_inverse is None:
+        for k in range(1, n_regions):
             xs[k] = brentq(
                 lambda t, yk=ys[k]: float(g(t)) - yk, 0.0, x_max, xtol=1e-15 * max(1.0, x_max)
             )
@@ -1137,6 +1096,7 @@ def piecewise_linear(
             )
             for i in range(n_regions)
         ]
+    given_zs = zs is not None
     if zs is None:
         zs = [
             model.add_column(
@@ -1149,15 +1109,12 @@ def piecewise_linear(
             )
             for i, (lo, hi) in enumerate(secant_ranges)
         ]
-    else:
-        for z, (lo, hi) in zip(zs, secant_ranges, strict=True):
-            model.set_bounds(z, min(0.0, lo), max(0.0, hi))
+    z_lo, z_hi = np.minimum(secant_lo, 0.0), np.maximum(secant_hi, 0.0)
+    if given_zs:
+        model.set_column_bounds(zs, z_lo, z_hi)
 
     base = f"{provenance}; " if provenance else ""
     base += f"nonlinear function approximation {name}"
-    z_bounds = [model.bounds(z) for z in zs]
-    z_lo = np.array([b[0] for b in z_bounds])
-    z_hi = np.array([b[1] for b in z_bounds])
     # m and M of rule 1's f = aᵢx + kᵢ and of the exclusions' zᵢ − y_{i−1} and zᵢ − yᵢ
     # (round-off at 0 cleaned), region by region.
     tiny = 1e-12 * float(np.max(np.abs(ys)))
@@ -1191,6 +1148,7 @@ def piecewise_linear(
     ia = "interval arithmetic"
     m1l, M1l = m1.tolist(), M1.tolist()
     names = [z.name for z in zs]
+    z_lo_list, z_hi_list = z_lo.tolist(), z_hi.tolist()
 
     def provenance_of(item: int) -> str:
         if item < n_regions:
@@ -1208,7 +1166,7 @@ def piecewise_linear(
                     "bounds_from": ia}
         i, side = divmod(item - n_regions, 2)
         m, M = (m_lo[i], M_lo[i]) if side == 0 else (m_hi[i], M_hi[i])
-        return {"m": m, "M": M, "eps": eps, "sources": {names[i]: z_bounds[i]},
+        return {"m": m, "M": M, "eps": eps, "sources": {names[i]: (z_lo_list[i], z_hi_list[i])},
                 "bounds_from": ia}
 
     first = model.add_rule_rows(
@@ -1220,6 +1178,7 @@ def piecewise_linear(
         at = first + 4 * n_regions
         products = [RuleRows("rule 1", list(range(first + 4 * i, first + 4 * i + 4)), m1l[i],
                              M1l[i], x_sources, {"bounds_from": ia}) for i in range(n_regions)]
+        z_bounds = list(zip(z_lo_list, z_hi_list, strict=True))
         lower = [RuleRows("rule 19a", [at + 2 * i], m_lo[i], M_lo[i], {names[i]: z_bounds[i]},
                           {"bounds_from": ia, "eps": eps}) for i in range(n_regions)]
         upper = [RuleRows("rule 19b", [at + 2 * i + 1], m_hi[i], M_hi[i],

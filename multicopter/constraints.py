@@ -68,7 +68,7 @@ from milp import LinExpr
 from . import physics
 from .assumptions import Assumptions
 from .catalog import Battery, Catalog, Motor, Propeller
-from .design import DesignPoint, best, enumerate_designs, evaluate
+from .design import DesignPoint, best, enumerate_designs
 from .errors import UserInputError
 
 if TYPE_CHECKING:
@@ -507,9 +507,8 @@ class _LimitRows:
             zs = self.b.block("time_constant")
             out = []
             for z, (p, m, b) in zip(zs, self.b._triples(), strict=True):
-                # The same evaluation that wrote z_t's rule-4 rows, so z_t / τ_t is 0 or 1.
-                tau = evaluate(self.cat, self.a, p.number, m.number, b.number, self.na,
-                               self.payload).time_constant_s * self.ms_per_s  # z_t in ms
+                # The same value that wrote z_t's rule-4 rows, so z_t / τ_t is 0 or 1.
+                tau = self.b._tau_ms(p, m, b)  # z_t in ms
                 out.append((z, full_throttle(p, m, b, self.a), tau))
             self._triple_cache = out
         return self._triple_cache

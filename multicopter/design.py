@@ -14,6 +14,9 @@ import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from types import MappingProxyType
+from typing import Any
+
+import numpy as np
 
 from . import physics
 from .assumptions import Assumptions
@@ -229,6 +232,79 @@ def _check_inputs(n_actuators: int, payload_kg: float) -> None:
         raise UserInputError(f"payload_kg must be a finite number >= 0, got {payload_kg!r}")
 
 
+def _hover(p: Any, m: Any, b: Any, na: int, payload_kg: float, a: Assumptions,
+           options: ModelOptions) -> tuple[Any, ...]:
+    """Eqs. 16–19 and 23–26: actuator mass, arm length, frame mass, total mass [kg], lift
+    and thrust per actuator [N].
+
+    ``p``, ``m``, ``b`` are component records, or records of arrays that broadcast against
+    each other (:func:`time_constants_s`): the one place these equations are written.
+    """
+    actuator_mass = na * (p.mass_kg + m.mass_kg)  # eq. 16
+    if options.arm_law == "tips-touching":
+        arm = physics.frame_arm_length_m(p.diameter_m, na)  # eqs. 23-25
+    else:
+        arm = p.diameter_m
+    frame_mass = physics.frame_mass_kg(a.frame_mass_per_length_kg_m, na, arm)  # eq. 26
+    total_mass = actuator_mass + frame_mass + b.mass_kg  # eq. 17
+    lift = (total_mass + payload_kg) * a.gravity_m_s2  # eq. 19
+    return actuator_mass, arm, frame_mass, total_mass, lift, lift / na
+
+
+def _time_constant(p: Any, m: Any, b: Any, na: int, payload_kg: float, a: Assumptions,
+                   options: ModelOptions, thrust: Any) -> tuple[Any, ...]:
+    """Eqs. 27–35: the thrust, speed, damping [N·m·s/rad], rotor inertia [kg·m²] and time
+    constant [s] of the actuator model, for records as :func:`_hover` takes them."""
+    rho = a.air_density_kg_m3
+    # Eqs. 32-35: the thrust of eq. 32 leaves the frame out, as the paper writes it.
+    if options.frame_in_time_constant:
+        thrust_tau = thrust
+    else:
+        thrust_tau = (na * (p.mass_kg + m.mass_kg) + b.mass_kg + payload_kg) * a.gravity_m_s2 / na
+    n_tau = physics.speed_for_thrust_rps(thrust_tau, p.ct, rho, p.diameter_m)
+    damping = physics.damping_secant if options.damping == "secant" else physics.damping_tangent
+    d_omega = damping(p.cp, rho, n_tau, p.diameter_m)
+    inertia = m.inertia_kg_m2 + p.inertia_kg_m2  # eqs. 27-31
+    tau = physics.time_constant_s(m.resistance_ohm, m.kt_nm_per_a, inertia, d_omega)
+    return thrust_tau, n_tau, d_omega, inertia, tau
+
+
+class _Stacked:
+    """One attribute array per field of a list of components, shaped to broadcast."""
+
+    def __init__(self, components: Sequence[Any], axis: int):
+        self._components, self._shape = components, [1, 1, 1]
+        self._shape[axis] = len(components)
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        values = np.array([getattr(c, name) for c in self._components], dtype=float)
+        return values.reshape(self._shape)
+
+
+def time_constants_s(
+    catalog: Catalog,
+    assumptions: Assumptions,
+    n_actuators: int,
+    payload_kg: float,
+    *,
+    options: ModelOptions = PAPER_READING,
+) -> np.ndarray:
+    """The time constant of eqs. 32–35 of every design, as one array [s].
+
+    Entry ``[i, j, k]`` is :func:`evaluate`'s ``time_constant_s`` for propeller i + 1,
+    motor j + 1 and battery k + 1 (the same equations, on arrays: the formulation needs
+    all P·M·B of them).
+    """
+    _check_inputs(n_actuators, payload_kg)
+    p = _Stacked(catalog.propellers, 0)
+    m = _Stacked(catalog.motors, 1)
+    b = _Stacked(catalog.batteries, 2)
+    thrust = _hover(p, m, b, n_actuators, payload_kg, assumptions, options)[-1]
+    tau = _time_constant(p, m, b, n_actuators, payload_kg, assumptions, options, thrust)[-1]
+    return np.broadcast_to(tau, (len(catalog.propellers), len(catalog.motors),
+                                 len(catalog.batteries))).copy()
+
+
 def evaluate(
     catalog: Catalog,
     assumptions: Assumptions,
@@ -271,20 +347,13 @@ def evaluate(
     m = catalog.motor(motor) if isinstance(motor, int) else motor
     b = catalog.battery(battery) if isinstance(battery, int) else battery
     a = assumptions
-    na, rho, g, m_f = n_actuators, a.air_density_kg_m3, a.gravity_m_s2, a.frame_mass_per_length_kg_m
+    na, rho, m_f = n_actuators, a.air_density_kg_m3, a.frame_mass_per_length_kg_m
 
-    actuator_mass = na * (p.mass_kg + m.mass_kg)  # eq. 16
-    if options.arm_law == "tips-touching":
-        arm = float(physics.frame_arm_length_m(p.diameter_m, na))  # eqs. 23-25
-    else:
-        arm = p.diameter_m
-    frame_mass = float(physics.frame_mass_kg(m_f, na, arm))  # eq. 26
-    total_mass = actuator_mass + frame_mass + b.mass_kg  # eq. 17
+    actuator_mass, arm, frame_mass, total_mass, lift, thrust = (
+        float(v) for v in _hover(p, m, b, na, payload_kg, a, options))
     price = na * (p.price_usd + m.price_usd) + b.price_usd  # eq. 18
     price_paper = na * m.price_usd + b.price_usd
 
-    lift = (total_mass + payload_kg) * g  # eq. 19
-    thrust = lift / na
     n2 = float(physics.n_squared_for_thrust(thrust, p.ct, rho, p.diameter_m))  # eqs. 20-22
     n3 = n2**1.5  # eq. 60
     n = math.sqrt(n2)
@@ -294,16 +363,8 @@ def evaluate(
     inverse_flight_time = current / b.capacity_ah  # eqs. 72-74 [1/h]
     required_ah = a.required_flight_time_min / 60.0 * current  # eq. 70
 
-    # Eqs. 32-35: the thrust of eq. 32 leaves the frame out, as the paper writes it.
-    if options.frame_in_time_constant:
-        thrust_tau = thrust
-    else:
-        thrust_tau = (na * (p.mass_kg + m.mass_kg) + b.mass_kg + payload_kg) * g / na
-    n_tau = float(physics.speed_for_thrust_rps(thrust_tau, p.ct, rho, p.diameter_m))
-    damping = physics.damping_secant if options.damping == "secant" else physics.damping_tangent
-    d_omega = float(damping(p.cp, rho, n_tau, p.diameter_m))
-    inertia = m.inertia_kg_m2 + p.inertia_kg_m2  # eqs. 27-31
-    tau = float(physics.time_constant_s(m.resistance_ohm, m.kt_nm_per_a, inertia, d_omega))
+    thrust_tau, n_tau, d_omega, inertia, tau = (
+        float(v) for v in _time_constant(p, m, b, na, payload_kg, a, options, thrust))
 
     roll_d, pitch_d = physics.arm_distances(arm, na, a.arm_angle_offset)  # eqs. 42-45
     act_mass = p.mass_kg + m.mass_kg

@@ -38,7 +38,7 @@ from . import physics
 from .assumptions import Assumptions
 from .catalog import Catalog
 from .constraints import DesignLimits, add_limit_rows
-from .design import evaluate
+from .design import time_constants_s
 from .errors import UserInputError
 from .layout import (
     LAYOUTS,
@@ -258,6 +258,7 @@ class _Builder:
         self.batteries = list(catalog.batteries)
         self.pwl: dict[str, Any] = {}
         self.n_delta = self.layout.n_delta  # x_k is column n_delta + k − 1
+        self._taus_ms: list[list[list[float]]] | None = None
 
     # -- columns ------------------------------------------------------------------
 
@@ -505,9 +506,11 @@ class _Builder:
         self.bound(self.x(15), min(jm) + min(jp), max(jm) + max(jp))
 
     def _tau_ms(self, p: Any, m: Any, b: Any) -> float:
-        """The time constant of eqs. 32–39 of one triple [ms]."""
-        return evaluate(self.cat, self.a, p.number, m.number, b.number, self.Na,
-                        self.spec.payload_kg).time_constant_s * MS_PER_S
+        """The time constant of eqs. 32–39 of one triple [ms] (:func:`design.evaluate`'s)."""
+        if self._taus_ms is None:
+            self._taus_ms = (time_constants_s(self.cat, self.a, self.Na, self.spec.payload_kg)
+                             * MS_PER_S).tolist()
+        return self._taus_ms[p.number - 1][m.number - 1][b.number - 1]
 
     def time_constants(self) -> None:
         P, M = self.block("prop_select"), self.block("motor_select")
@@ -684,7 +687,7 @@ class _Builder:
                         provenance=f"eqs. {eqs[0]}–{eqs[0] + 1}: distance² of arm {k + 1} "
                         f"({axis})",
                         deltas=deltas[k * n:(k + 1) * n], zs=zs[k * n:(k + 1) * n],
-                        g_inverse=math.sqrt,
+                        g_inverse=np.sqrt,
                     )
                 # actuator inertia of arm k, eqs. 46–47 / 49–50
                 lo_d2, hi_d2 = self.model.bounds(d2k)

@@ -102,3 +102,16 @@ def test_quadratic_objective_is_symmetrised():
     m.set_objective(x + y, quadratic={(0, 1): 2.0})
     assert m.matrix().Q.toarray().tolist() == [[0, 1], [1, 0]]
     assert m.objective_value([1.0, 2.0]) == pytest.approx(3 + 2 * 1 * 2)
+
+
+def test_set_column_bounds_changes_all_or_nothing():
+    m = small_model()
+    x, y = m.var("x"), m.var("y")
+    assert m.matrix().col_lower.tolist() == [0.0, -1.0, 0.0]
+    m.set_column_bounds([x, y], [1.0, 0.0], [2.0, 1.0])
+    assert (m.bounds(x), m.bounds(y)) == ((1.0, 2.0), (0.0, 1.0))
+    with pytest.raises(ModelError, match="column 'y': lower bound 3.0 above upper bound 1.0"):
+        m.set_column_bounds([x, y], [0.0, 3.0], [4.0, 1.0])
+    assert (m.bounds(x), m.bounds(y)) == ((1.0, 2.0), (0.0, 1.0))
+    assert m.kinds([x, "y", 2]) == [Kind.CONTINUOUS, Kind.INTEGER, Kind.BINARY]
+    assert m.matrix().col_lower.tolist() == [1.0, 0.0, 0.0]  # the cached arrays are redone

@@ -8,7 +8,14 @@ import pytest
 from multicopter.assumptions import paper_assumptions
 from multicopter.catalog import paper_catalog
 from multicopter.data import read_table
-from multicopter.design import OBJECTIVES, ModelOptions, best, enumerate_designs, evaluate
+from multicopter.design import (
+    OBJECTIVES,
+    ModelOptions,
+    best,
+    enumerate_designs,
+    evaluate,
+    time_constants_s,
+)
 from multicopter.errors import UserInputError
 
 CASES = {"table8": ("I", 0.0), "table9": ("II", 1.5), "table10": ("III", 0.0)}
@@ -204,3 +211,22 @@ def test_literal_table7_reading_is_absurd(cat, asm):
     )
     d = evaluate(literal, asm, 4, 3, 3, 4, 0.0)
     assert d.flight_time_min > 5000
+
+
+@pytest.mark.parametrize("options", [
+    ModelOptions(),
+    ModelOptions(frame_in_time_constant=True, damping="tangent", arm_law="proportional"),
+])
+@pytest.mark.parametrize("na, payload", [(4, 0.0), (8, 0.7)])
+def test_time_constant_table_is_evaluate_of_every_triple(cat, asm, options, na, payload):
+    # The formulation's rule-4 constants come from the table; the reports from evaluate.
+    table = time_constants_s(cat, asm, na, payload, options=options)
+    assert table.shape == (len(cat.propellers), len(cat.motors), len(cat.batteries))
+    for p in cat.propellers:
+        for m in cat.motors:
+            for b in cat.batteries:
+                tau = evaluate(cat, asm, p.number, m.number, b.number, na, payload,
+                               options=options).time_constant_s
+                assert table[p.number - 1, m.number - 1, b.number - 1] == tau  # bit for bit
+    with pytest.raises(UserInputError, match="n_actuators"):
+        time_constants_s(cat, asm, 5, 0.0)
