@@ -707,8 +707,8 @@ class Model:
         if math.isnan(lo) or math.isnan(hi):
             raise ModelError(f"row {label!r} has a NaN right-hand side")
         self._cache = None
-        return self._rows.add_explicit(([cols], [vals], [lo], [hi]), [label], [provenance],
-                                       [dict(meta) if meta else {}], [None])
+        return self._rows.add_one(cols, vals, lo, hi, label, provenance,
+                                  dict(meta) if meta else {})
 
     def add_rows(
         self,

@@ -310,6 +310,35 @@ class RowStore:
         self._labels = None
         return first
 
+    def add_one(self, cols: list[int], vals: list[float], lower: float, upper: float,
+                label: str, provenance: str, meta: dict[str, Any]) -> int:
+        """One row with its own label (checked by the caller); returns its index."""
+        i = self.count
+        lists = self._numeric[-1] if self._numeric else None
+        if type(lists) is not _ListRows:
+            lists = _ListRows()
+            self._numeric.append(lists)
+            self._numeric_starts.append(i)
+        lists.cols.append(cols)
+        lists.vals.append(vals)
+        lists.lower.append(lower)
+        lists.upper.append(upper)
+        words = self._words[-1] if self._words else None
+        if type(words) is not _Explicit:
+            words = _Explicit()
+            self._words.append(words)
+            self._words_starts.append(i)
+        words.labels.append(label)
+        words.provenances.append(provenance)
+        words.metas.append(meta)
+        words.positions.append(None)
+        self._plain[label] = i
+        if ".r" in label and (parts := split_item_row(label)) is not None:
+            self._plain_items.add(parts[0])
+        self.count = i + 1
+        self._labels = None
+        return i
+
     def add_items(
         self,
         rows: tuple[Any, ...],

@@ -1191,7 +1191,7 @@ def piecewise_linear(
         "one-hot",
         f"{name}.onehot",
         f"{base}, one region on",
-        LinExpr.sum(deltas),
+        LinExpr(dict.fromkeys([d.index for d in deltas], 1.0)),
         1.0,
     )
     total = _single_row(
@@ -1199,7 +1199,7 @@ def piecewise_linear(
         "sum of regions",
         f"{name}.sum",
         f"{base}, y = Σ z",
-        y - LinExpr.sum(zs),
+        LinExpr({y.index: 1.0, **dict.fromkeys([z.index for z in zs], -1.0)}),
         0.0,
     )
     # What the rows imply, for a branch-and-bound's propagation (milp.bnb.propagate).

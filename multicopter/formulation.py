@@ -259,6 +259,7 @@ class _Builder:
         self.pwl: dict[str, Any] = {}
         self.n_delta = self.layout.n_delta  # x_k is column n_delta + k − 1
         self._taus_ms: list[list[list[float]]] | None = None
+        self._blocks: dict[str, list[Var]] = {}
 
     # -- columns ------------------------------------------------------------------
 
@@ -271,10 +272,12 @@ class _Builder:
         return Var(self.n_delta + k - 1, f"x{k}")
 
     def block(self, key: str) -> list[Var]:
-        """The used columns of a block, in order."""
-        b = self.layout.blocks[key]
-        make = self.d if b.kind == "delta" else self.x
-        return [make(k) for k in range(b.first, b.first + b.used)]
+        """The used columns of a block, in order (a fresh list of shared handles)."""
+        if key not in self._blocks:
+            b = self.layout.blocks[key]
+            make = self.d if b.kind == "delta" else self.x
+            self._blocks[key] = [make(k) for k in range(b.first, b.first + b.used)]
+        return list(self._blocks[key])
 
     def _add_columns(self) -> None:
         descriptions = self._descriptions()
