@@ -54,12 +54,20 @@ def median_time(fn, repeat: int):
 
 
 def assembly(repeat: int, when: str = "") -> list[list[object]]:
-    """Build time of the N_a = 8 paper model beside HiGHS reading it from MPS."""
+    """Build time of the N_a = 8 paper model beside HiGHS reading it from MPS.
+
+    Three rows: the build alone (what the target counts); the build and the arrays a solver
+    takes (``Model.matrix()``, row names included, which is what HiGHS's ``readModel`` leaves
+    in memory); and the build with every row read back as a record (label, provenance and
+    meta, which the model makes on demand: the cost of a full ``explain`` or audit).
+    """
     import highspy
 
     cat, a = paper_catalog(), paper_assumptions()
     spec = Spec(8, 0.0, "flight-time", "paper")
     ours, form = median_time(lambda: build(cat, a, spec), repeat)
+    with_matrix, _ = median_time(lambda: build(cat, a, spec).model.matrix(), repeat)
+    with_words, _ = median_time(lambda: build(cat, a, spec).model.rows(), repeat)
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "na8.mps"
         write_mps(form.model, path)
@@ -72,9 +80,14 @@ def assembly(repeat: int, when: str = "") -> list[list[object]]:
 
         peer, _ = median_time(read, repeat)
     mf = form.model.matrix()
-    what = "build paper model, N_a = 8" + (f" ({when})" if when else "")
-    return [[what, f"{mf.n} x {mf.m}", f"{ours * 1e3:.1f} ms",
-             f"{peer * 1e3:.1f} ms (HiGHS readModel of its MPS)", f"{ours / peer:.2f}"]]
+    when = f" ({when})" if when else ""
+    peer_text = f"{peer * 1e3:.1f} ms (HiGHS readModel of its MPS)"
+    return [[f"build paper model, N_a = 8{when}", f"{mf.n} x {mf.m}", f"{ours * 1e3:.1f} ms",
+             peer_text, f"{ours / peer:.2f}"],
+            [f"  build + matrix(){when}", "", f"{with_matrix * 1e3:.1f} ms", peer_text,
+             f"{with_matrix / peer:.2f}"],
+            [f"  build + every row's record{when}", "", f"{with_words * 1e3:.1f} ms", peer_text,
+             f"{with_words / peer:.2f}"]]
 
 
 def main(argv: list[str] | None = None) -> int:

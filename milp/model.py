@@ -903,7 +903,9 @@ class Model:
 
     def rows(self) -> list[Row]:
         """Every row's record, in index order."""
-        return [self.row(i) for i in range(self.num_rows)]
+        return [Row(i, label, lo, hi, dict(zip(cols, vals, strict=True)), provenance, meta)
+                for i, (label, provenance, meta, cols, vals, lo, hi)
+                in enumerate(self._rows.records())]
 
     def has_row(self, label: str) -> bool:
         """Whether a row with this label exists."""
@@ -1185,12 +1187,10 @@ class Model:
     def big_m_values(self) -> list[tuple[str, str, float]]:
         """Every big-M constant the rules recorded: ``(row label, provenance, value)``."""
         out = []
-        rows = self._rows
-        for i in range(rows.count):
-            meta = rows.meta(i)
+        for label, provenance, meta in self._rows.words(own_meta=False):
             for key in ("M", "m", "M_tilde", "m_tilde"):
                 if key in meta and meta[key] is not None:
-                    out.append((rows.label(i), rows.provenance(i), float(meta[key])))
+                    out.append((label, provenance, float(meta[key])))
         return out
 
     def __repr__(self) -> str:

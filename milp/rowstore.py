@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import bisect
 import re
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from itertools import chain
 from typing import Any
@@ -68,6 +68,9 @@ class _ListRows:
     def row(self, r: int) -> tuple[list[int], list[float], float, float]:
         return self.cols[r], self.vals[r], self.lower[r], self.upper[r]
 
+    def all_rows(self) -> Iterator[tuple[list[int], list[float], float, float]]:
+        return zip(self.cols, self.vals, self.lower, self.upper, strict=True)
+
     def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         k = len(self.lower)
         lengths = np.fromiter(map(len, self.cols), dtype=np.int64, count=k)
@@ -99,6 +102,13 @@ class _ArrayRows:
     def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         return np.diff(self.indptr), self.indices, self.data, self.lower, self.upper
 
+    def all_rows(self) -> Iterator[tuple[list[int], list[float], float, float]]:
+        ptr, cols, vals = self.indptr.tolist(), self.indices.tolist(), self.data.tolist()
+        for r, (lo, hi) in enumerate(zip(self.lower.tolist(), self.upper.tolist(),
+                                         strict=True)):
+            a, b = ptr[r], ptr[r + 1]
+            yield cols[a:b], vals[a:b], lo, hi
+
 
 # -- the words ------------------------------------------------------------------
 
@@ -118,6 +128,13 @@ class _Explicit:
 
     def label(self, r: int) -> str:
         return self.labels[r]
+
+    def words(self, own_meta: bool = True) -> Iterator[tuple[str, str, dict[str, Any]]]:
+        """(label, provenance, meta) of every row, in order (``own_meta``: see _Items)."""
+        if not own_meta:
+            return zip(self.labels, self.provenances, self.metas, strict=True)
+        return ((label, provenance, self.meta(r)) for r, (label, provenance)
+                in enumerate(zip(self.labels, self.provenances, strict=True)))
 
     def provenance(self, r: int) -> str:
         return self.provenances[r]
@@ -141,7 +158,7 @@ class _Items:
     provenances: Text
     metas: Metas
     rows: int
-    _firsts: np.ndarray | None = None
+    _firsts: list[int] | None = None
 
     def __len__(self) -> int:
         return self.rows
@@ -165,9 +182,13 @@ class _Items:
     def where(self, r: int) -> tuple[int, int]:
         """(item, position k ≥ 1) of the chunk's row r."""
         if self._firsts is None:
-            self._firsts = np.concatenate([[0], np.cumsum(self.counts)[:-1]])
-        item = int(np.searchsorted(self._firsts, r, side="right")) - 1
-        return item, r - int(self._firsts[item]) + 1
+            firsts, at = [], 0
+            for n in self.counts:
+                firsts.append(at)
+                at += n
+            self._firsts = firsts
+        item = bisect.bisect_right(self._firsts, r) - 1
+        return item, r - self._firsts[item] + 1
 
     def head(self, item: int) -> str:
         p = self.provenances
@@ -190,6 +211,28 @@ class _Items:
         item, k = self.where(r)
         return {"rule": self.rules[item], "row": f"{k} of {self.counts[item]}",
                 **self.item_meta(item)}
+
+    def words(self, own_meta: bool = True) -> Iterator[tuple[str, str, dict[str, Any]]]:
+        """(label, provenance, meta) of every row, in order: each item's words made once.
+
+        With ``own_meta=False`` a row's meta is its item's, shared by the item's rows and
+        without the ``"rule"`` and ``"row"`` entries (for a reader that only looks).
+        """
+        positions: dict[int, list[str]] = {}
+        for item, (label, rule, n) in enumerate(zip(self.labels, self.rules, self.counts,
+                                                    strict=True)):
+            head, meta = self.head(item), self.item_meta(item)
+            prefix = f"{head}; {rule}, row " if head else f"{rule}, row "
+            where = positions.get(n)
+            if where is None:
+                where = positions[n] = [f"{k} of {n}" for k in range(1, n + 1)]
+            for k, position in enumerate(where, start=1):
+                if own_meta:
+                    own = {"rule": rule, "row": position}
+                    own.update(meta)
+                    yield f"{label}.r{k}", prefix + position, own
+                else:
+                    yield f"{label}.r{k}", prefix + position, meta
 
     def all_labels(self) -> list[str]:
         return [f"{label}.r{k}" for label, n in zip(self.labels, self.counts, strict=True)
@@ -398,6 +441,21 @@ class RowStore:
         """Row i's (columns, coefficients, lower, upper)."""
         c = bisect.bisect_right(self._numeric_starts, i) - 1
         return self._numeric[c].row(i - self._numeric_starts[c])
+
+    def words(self, own_meta: bool = True) -> Iterator[tuple[str, str, dict[str, Any]]]:
+        """(label, provenance, meta) of every row in index order, without searching.
+
+        ``own_meta=False``: each row's meta may be shared with other rows and lack its
+        ``"rule"`` and ``"row"`` entries; read it, do not change it.
+        """
+        return chain.from_iterable(chunk.words(own_meta) for chunk in self._words)
+
+    def records(self) -> Iterator[tuple[str, str, dict[str, Any], list[int], list[float],
+                                        float, float]]:
+        """(label, provenance, meta, columns, coefficients, lower, upper) of every row."""
+        numbers = chain.from_iterable(chunk.all_rows() for chunk in self._numeric)
+        for words, nums in zip(self.words(), numbers, strict=True):
+            yield (*words, *nums)
 
     def csr(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Every row as (lengths, indices, data, lower, upper) arrays, in index order."""

@@ -138,3 +138,23 @@ def test_row_counts_must_match_the_numbers():
                                           ("ar1", None)])
 def test_split_item_row(label, parts):
     assert split_item_row(label) == parts
+
+
+def test_reading_all_rows_at_once_equals_reading_them_one_by_one():
+    m = three_columns()
+    m.add_row(m.var("x"), "<=", 4, label="cap", provenance="eq. 1", meta={"M": 9.0})
+    m.add_rule_rows(["rule 1", "rule 19a"], ["a", "b"], [2, 1], ["eq. 7", ""],
+                    [{"m": -1.0, "M": 2.0}, {"eps": 0.0}], csr(ROWS))
+    m.add_rule_rows(["rule 4"] * 3, ["p", "q", "s"], [1, 1, 1], lambda i: f"item {i}",
+                    lambda i: {"m_tilde": -float(i)}, csr(ROWS))
+    m.add_range(m.var("y") - m.var("x"), -1, 1, label="window")
+    lists = tuple(list(f) for f in zip(*[(list(c), list(v), lo, hi) for c, v, lo, hi in ROWS],
+                                       strict=True))
+    m.add_rule_rows(["rule 1"], ["t"], [3], ["eq. 9"], [{"M": 1.0}], lists)
+    one_by_one = [m.row(i) for i in range(m.num_rows)]
+    assert m.rows() == one_by_one
+    assert m.row_labels == [r.label for r in one_by_one]
+    expected = [(r.label, r.provenance, float(r.meta[key])) for r in one_by_one
+                for key in ("M", "m", "M_tilde", "m_tilde") if r.meta.get(key) is not None]
+    assert m.big_m_values() == expected
+    assert m.row("s.r1").meta == {"rule": "rule 4", "row": "1 of 1", "m_tilde": -2.0}
