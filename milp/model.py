@@ -82,12 +82,19 @@ class LinExpr:
         self.constant = float(constant)
 
     @staticmethod
+    def _own(terms: dict[int, float], constant: float) -> LinExpr:
+        """An expression that takes ``terms`` (a dict nobody else holds) without a copy."""
+        e = LinExpr.__new__(LinExpr)
+        e.terms, e.constant = terms, constant
+        return e
+
+    @staticmethod
     def of(value: ExprLike) -> LinExpr:
         """Convert a :class:`Var`, a number or an expression to a :class:`LinExpr`."""
         if isinstance(value, LinExpr):
             return value
         if isinstance(value, Var):
-            return LinExpr({value.index: 1.0})
+            return LinExpr._own({value.index: 1.0}, 0.0)
         if isinstance(value, (int, float, np.floating, np.integer)):
             return LinExpr(None, float(value))
         raise TypeError(f"cannot use {type(value).__name__} in a linear expression")
@@ -115,15 +122,19 @@ class LinExpr:
         terms = dict(self.terms)
         for j, a in o.terms.items():
             terms[j] = terms.get(j, 0.0) + a
-        return LinExpr(terms, self.constant + o.constant)
+        return LinExpr._own(terms, self.constant + o.constant)
 
     __radd__ = __add__
 
     def __neg__(self) -> LinExpr:
-        return LinExpr({j: -a for j, a in self.terms.items()}, -self.constant)
+        return LinExpr._own({j: -a for j, a in self.terms.items()}, -self.constant)
 
     def __sub__(self, other: ExprLike) -> LinExpr:
-        return self + (-LinExpr.of(other))
+        o = LinExpr.of(other)
+        terms = dict(self.terms)
+        for j, a in o.terms.items():
+            terms[j] = terms.get(j, 0.0) - a
+        return LinExpr._own(terms, self.constant - o.constant)
 
     def __rsub__(self, other: ExprLike) -> LinExpr:
         return LinExpr.of(other) + (-self)
@@ -132,7 +143,7 @@ class LinExpr:
         if not isinstance(k, (int, float, np.floating, np.integer)):
             raise TypeError("a linear expression can only be multiplied by a number")
         k = float(k)
-        return LinExpr({j: a * k for j, a in self.terms.items()}, self.constant * k)
+        return LinExpr._own({j: a * k for j, a in self.terms.items()}, self.constant * k)
 
     __rmul__ = __mul__
 
@@ -156,7 +167,7 @@ class Var:
         self.name = name
 
     def _e(self) -> LinExpr:
-        return LinExpr({self.index: 1.0})
+        return LinExpr._own({self.index: 1.0}, 0.0)
 
     def __add__(self, o: ExprLike) -> LinExpr:
         return self._e() + o

@@ -32,7 +32,7 @@ import bisect
 import re
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
-from itertools import chain
+from itertools import accumulate, chain
 from typing import Any
 
 import numpy as np
@@ -408,10 +408,9 @@ class RowStore:
         if len(labels) == 1:
             items[labels[0]] = (first, total)
         else:
-            at = first
-            for label, n in zip(labels, counts, strict=True):
-                items[label] = (at, n)
-                at += n
+            # accumulate gives one start more than there are items: the end of the last
+            firsts = accumulate(counts, initial=first)
+            items.update(zip(labels, zip(firsts, counts, strict=False), strict=True))
         self.count += total
         self._labels = None
         return first
