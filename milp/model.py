@@ -361,9 +361,11 @@ def _check_names(what: str, names: Sequence[str]) -> None:
 def bulk_assembly() -> Iterator[None]:
     """Pause Python's cyclic garbage collector while a large model is assembled.
 
-    Assembly allocates some 10⁵ small objects (row lists, labels, records) that all stay
+    Assembly allocates many small objects (row lists, expressions, records) that all stay
     alive; the collector would traverse the growing model again and again and find nothing
-    to free (a third of the build time of the multicopter model at N_a = 8). Reference
+    to free. (It cost a third of the build time of the multicopter model at N_a = 8 when
+    every row was its own set of Python objects; with rule rows kept in blocks,
+    :mod:`milp.rowstore`, about 2 %.) Reference
     counting still frees what goes out of use; the collector is restored on exit, also
     after an error, and nested uses leave it as they found it.
     """

@@ -688,6 +688,53 @@ def conditional_equality(
         The two rows; m, M are the bounds of lhs − f(x); ``meta`` has the
         clamped ``M_plus`` and ``m_minus`` that the rows use.
     """
+    specs, meta, rule_rows = _conditional_equality_rows(model, lhs, f, deltas, label, bounds)
+    rule_rows.rows = _write(model, rule_rows.rule, label, provenance, specs, meta)
+    return rule_rows
+
+
+def conditional_equalities(
+    model: Model,
+    items: Sequence[tuple[ExprLike, ExprLike, Sequence[Var]]],
+    *,
+    labels: Sequence[str],
+    provenances: Sequence[str],
+) -> list[RuleRows]:
+    """:func:`conditional_equality` for many ``(lhs, f, deltas)`` items, written as one batch.
+
+    The same rows, labels, provenance and meta as one call per item (item i labeled
+    ``labels[i]``, with ``provenances[i]``), with m and M from interval arithmetic; for a
+    layout that writes hundreds of them. Every item is checked before the first row is
+    written.
+    """
+    if not len(items) == len(labels) == len(provenances):
+        raise ModelError("conditional_equalities: items, labels and provenances must have "
+                         "one entry each")
+    made = [_conditional_equality_rows(model, lhs, f, deltas, label, None)
+            for (lhs, f, deltas), label in zip(items, labels, strict=True)]
+    rows = [row for specs, _, _ in made for row in specs]
+    at = model.add_rule_rows(
+        ["conditional equality"] * len(made), labels, [2] * len(made), provenances,
+        [meta for _, meta, _ in made],
+        ([r[0] for r in rows], [r[1] for r in rows], [r[2] for r in rows], [r[3] for r in rows]))
+    out = []
+    for _, _, rule_rows in made:
+        rule_rows.rows = [at, at + 1]
+        out.append(rule_rows)
+        at += 2
+    return out
+
+
+def _conditional_equality_rows(
+    model: Model,
+    lhs: ExprLike,
+    f: ExprLike,
+    deltas: Sequence[Var],
+    label: str,
+    bounds: tuple[float, float] | None,
+) -> tuple[list[_Raw], dict[str, Any], RuleRows]:
+    """The checks, m and M, and the two rows of one conditional equality (rows not yet
+    written: the RuleRows' ``rows`` is filled in by the caller)."""
     rule = "conditional equality"
     _check_label(label)
     deltas = _check_deltas(model, deltas)
@@ -708,8 +755,7 @@ def conditional_equality(
     ]
     extra = {"M_plus": M_plus, "m_minus": m_minus, "n": n}
     meta = {"m": m, "M": M, "sources": sources, "bounds_from": origin, **extra}
-    rows = _write(model, rule, label, provenance, specs, meta)
-    return RuleRows(rule, rows, m, M, sources, {"bounds_from": origin, **extra})
+    return specs, meta, RuleRows(rule, [], m, M, sources, {"bounds_from": origin, **extra})
 
 
 # ----------------------------------------------------------------------------

@@ -699,27 +699,31 @@ class _Builder:
                     masses = [unit * (p.mass_kg + m.mass_kg) for p in self.props
                               for m in self.motors]
                     self.bound(v, 0, max(masses) * hi_d2)
-                    for p in self.props:
-                        for m in self.motors:
-                            rules.conditional_equality(
-                                self.model, v, unit * (p.mass_kg + m.mass_kg) * d2k,
-                                [P[p.number - 1], M[m.number - 1]],
-                                label=f"eq{eqs[1]}[{axis}{k + 1}p{p.number}m{m.number}]",
-                                provenance=f"eqs. {eqs[1]}–{eqs[1] + 1}: actuator {axis} "
-                                f"inertia of arm {k + 1} if propeller {p.number} and motor "
-                                f"{m.number} (one column per arm: conditional equality)",
-                            )
+                    pairs = [(p, m) for p in self.props for m in self.motors]
+                    rules.conditional_equalities(
+                        self.model,
+                        [(v, unit * (p.mass_kg + m.mass_kg) * d2k,
+                          [P[p.number - 1], M[m.number - 1]]) for p, m in pairs],
+                        labels=[f"eq{eqs[1]}[{axis}{k + 1}p{p.number}m{m.number}]"
+                                for p, m in pairs],
+                        provenances=[f"eqs. {eqs[1]}–{eqs[1] + 1}: actuator {axis} inertia of "
+                                     f"arm {k + 1} if propeller {p.number} and motor "
+                                     f"{m.number} (one column per arm: conditional equality)"
+                                     for p, m in pairs],
+                    )
                     act_terms.append(v)
                     v = frm[k]
                     fmax = max(unit * L * mF / 3.0 for L in self.arm_lengths) * hi_d2
                     self.bound(v, 0, fmax)
-                    for p, L in zip(self.props, self.arm_lengths, strict=True):
-                        rules.conditional_equality(
-                            self.model, v, (unit * L * mF / 3.0) * d2k, [P[p.number - 1]],
-                            label=f"eq{eqs[3]}[{axis}{k + 1}p{p.number}]",
-                            provenance=f"eqs. {eqs[3]}–{eqs[3] + 1}: frame {axis} inertia of "
-                            f"arm {k + 1} if propeller {p.number} (conditional equality)",
-                        )
+                    props = list(zip(self.props, self.arm_lengths, strict=True))
+                    rules.conditional_equalities(
+                        self.model,
+                        [(v, (unit * L * mF / 3.0) * d2k, [P[p.number - 1]]) for p, L in props],
+                        labels=[f"eq{eqs[3]}[{axis}{k + 1}p{p.number}]" for p, _ in props],
+                        provenances=[f"eqs. {eqs[3]}–{eqs[3] + 1}: frame {axis} inertia of arm "
+                                     f"{k + 1} if propeller {p.number} (conditional equality)"
+                                     for p, _ in props],
+                    )
                     frame_terms.append(v)
                 elif compact:
                     act_k, frame_k = self._arm_inertia_shares(

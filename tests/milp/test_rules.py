@@ -27,6 +27,7 @@ from milp import INF, Model, ModelError, UnboundedExpressionError
 from milp.rules import (
     EPS_ABSOLUTE,
     EPS_RELATIVE,
+    conditional_equalities,
     conditional_equality,
     default_eps,
     nonnegative_implies_off,
@@ -349,6 +350,34 @@ def test_conditional_equality_records_clamped_constants():
     rr = conditional_equality(model, w, f, ds, label="eq")
     assert (rr.m, rr.M) == pytest.approx((-14.0, -8.5))
     assert rr.meta["M_plus"] == 0.0 and rr.meta["m_minus"] == pytest.approx(-14.0)
+
+
+def test_conditional_equalities_write_what_one_call_per_item_writes():
+    def items(model):
+        x = model.add_column("x", -1.0, 2.0)
+        ws = [model.add_column(f"w{i}", lo, hi) for i, (lo, hi) in
+              enumerate([(-2.0, 3.0), (-6.0, -5.0), (5.0, 6.0)])]
+        ds = deltas_for(model, 3)
+        return [(ws[0], 2.0 * x - 1.0, ds[:2]), (ws[1], 3.0 * x + 2.0, ds[1:]),
+                (ws[2], -x - 1.0, ds[:1])]
+
+    single, batch = Model(), Model()
+    one_by_one = [conditional_equality(single, lhs, f, ds, label=f"c{i}", provenance=f"eq. {i}")
+                  for i, (lhs, f, ds) in enumerate(items(single))]
+    together = conditional_equalities(batch, items(batch), labels=["c0", "c1", "c2"],
+                                      provenances=["eq. 0", "eq. 1", "eq. 2"])
+    assert batch.rows() == single.rows()
+    assert [(r.rule, r.rows, r.m, r.M, r.sources, r.meta) for r in together] == \
+        [(r.rule, r.rows, r.m, r.M, r.sources, r.meta) for r in one_by_one]
+    m = Model()
+    good = items(m)
+    with pytest.raises(ModelError, match=r"deltas\[0\] 'w2' must be a binary column"):
+        # the second item's "delta" is a continuous column: nothing is written
+        conditional_equalities(m, [good[0], (good[1][0], good[1][1], [good[2][0]])],
+                               labels=["a", "b"], provenances=["", ""])
+    assert m.num_rows == 0
+    with pytest.raises(ModelError, match="one entry each"):
+        conditional_equalities(m, good, labels=["a"], provenances=[""])
 
 
 # ----------------------------------------------------------------------------
