@@ -521,7 +521,7 @@ class Model:
         self._col_group.extend([group] * k)
         self._col_priority.extend([int(priority)] * k)
         self._cache = None
-        return [Var(j, name) for j, name in enumerate(names, start=first)]
+        return list(map(Var, range(first, first + k), names))
 
     def add_binary(self, name: str, description: str = "", group: str | None = None) -> Var:
         """Add a binary column (a boolean δ of the paper)."""
@@ -602,7 +602,7 @@ class Model:
     def kinds(self, vars_: Iterable[Var | str | int]) -> list[Kind]:
         """The kinds of many columns (see :meth:`kind`)."""
         kind = self._col_kind
-        return [kind[j] for j in map(self._j, vars_)]
+        return [kind[v.index] if type(v) is Var else kind[self._j(v)] for v in vars_]
 
     def add_structure(self, kind: str, **data: Any) -> None:
         """Record a structure that rows already encode, for a solver to exploit.
@@ -715,7 +715,7 @@ class Model:
         vals = [a for a in terms.values() if a != 0.0]
         if cols and (min(cols) < 0 or max(cols) >= n):
             raise ModelError(f"row {label!r} refers to a column that does not exist")
-        if not all(math.isfinite(a) for a in vals):
+        if not all(map(math.isfinite, vals)):
             raise ModelError(f"row {label!r} has a non-finite coefficient")
         if math.isnan(lo) or math.isnan(hi):
             raise ModelError(f"row {label!r} has a NaN right-hand side")

@@ -190,8 +190,9 @@ def _check_deltas(model: Model, deltas: Sequence[Var], argname: str = "deltas") 
     deltas = list(deltas)
     if not deltas:
         raise ModelError(f"{argname} must hold at least one boolean column")
+    binary = Kind.BINARY
     if not (all(type(d) is Var for d in deltas)
-            and all(k is Kind.BINARY for k in model.kinds(deltas))):
+            and all(k is binary for k in model.kinds(deltas))):
         for i, d in enumerate(deltas):  # finds the offender and says what it is
             _check_boolean(model, d, f"{argname}[{i}]")
     if len({d.index for d in deltas}) != len(deltas):

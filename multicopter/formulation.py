@@ -260,16 +260,17 @@ class _Builder:
         self.n_delta = self.layout.n_delta  # x_k is column n_delta + k − 1
         self._taus_ms: list[list[list[float]]] | None = None
         self._blocks: dict[str, list[Var]] = {}
+        self._handles: list[Var] = []  # filled by _add_columns
 
     # -- columns ------------------------------------------------------------------
 
     def d(self, k: int) -> Var:
         """δ_k (1-based)."""
-        return Var(k - 1, f"delta{k}")
+        return self._handles[k - 1]
 
     def x(self, k: int) -> Var:
         """x_k (1-based)."""
-        return Var(self.n_delta + k - 1, f"x{k}")
+        return self._handles[self.n_delta + k - 1]
 
     def block(self, key: str) -> list[Var]:
         """The used columns of a block, in order (a fresh list of shared handles)."""
@@ -281,6 +282,7 @@ class _Builder:
 
     def _add_columns(self) -> None:
         descriptions = self._descriptions()
+        handles: list[Var] = []
         for b in self.layout.blocks.values():
             names = b.names()
             descs = [descriptions.get(name, b.description) for name in names[:b.used]]
@@ -293,9 +295,15 @@ class _Builder:
                 order = BRANCHING_ORDER[self.spec.objective]
                 priority = len(order) - order.index(b.key) if b.key in order else 0
                 upper = [1.0] * b.used + [0.0] * (len(names) - b.used)
-                self.model.add_columns(names, zeros, upper, "binary", descs, group, priority)
+                handles += self.model.add_columns(names, zeros, upper, "binary", descs, group,
+                                                  priority)
             else:
-                self.model.add_columns(names, zeros, zeros, descriptions=descs, group=group)
+                handles += self.model.add_columns(names, zeros, zeros, descriptions=descs,
+                                                  group=group)
+        # Every column's handle by index, for d(k) and x(k) (blocks come in index order).
+        self._handles = sorted(handles, key=lambda v: v.index)
+        if [v.index for v in self._handles] != list(range(len(handles))):
+            raise AssertionError("internal: the layout's blocks do not cover the columns")
 
     def _descriptions(self) -> dict[str, str]:
         L = self.layout.blocks
