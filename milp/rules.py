@@ -164,11 +164,11 @@ def _affine(f: ExprLike, argname: str) -> LinExpr:
         raise ModelError(f"{argname}: {exc}") from None
     # Zero coefficients carry no bound information (and 0·∞ would poison
     # the interval arithmetic), so they are dropped before anything else.
-    return LinExpr({j: a for j, a in e.terms.items() if a != 0.0}, e.constant)
+    return LinExpr._own({j: a for j, a in e.terms.items() if a != 0.0}, e.constant)
 
 
 def _check_label(label: str, argname: str = "label") -> None:
-    if not isinstance(label, str) or not label or any(ch.isspace() for ch in label):
+    if not isinstance(label, str) or not label or any(map(str.isspace, label)):
         raise ModelError(f"{argname} {label!r} must be a non-empty string without whitespace")
 
 
@@ -269,6 +269,28 @@ def _write(
                              ([r[0] for r in raw], [r[1] for r in raw], [r[2] for r in raw],
                               [r[3] for r in raw]))
     return list(range(at, at + len(raw)))
+
+
+def _write_items(
+    model: Model,
+    labels: Sequence[str],
+    provenances: Sequence[str],
+    made: Sequence[tuple[Sequence[_RowSpec | _Raw], dict[str, Any], RuleRows]],
+) -> list[RuleRows]:
+    """Write rule items made by a ``_*_rows`` helper (rows, meta, RuleRows without rows)
+    as one batch, as :func:`_write` writes one; fills in and returns each RuleRows."""
+    raws = [[_raw(sp) if type(sp) is _RowSpec else sp for sp in specs] for specs, _, _ in made]
+    flat = [r for rows in raws for r in rows]
+    at = model.add_rule_rows(
+        [rule_rows.rule for _, _, rule_rows in made], labels, [len(rows) for rows in raws],
+        provenances, [meta for _, meta, _ in made],
+        ([r[0] for r in flat], [r[1] for r in flat], [r[2] for r in flat], [r[3] for r in flat]))
+    out = []
+    for rows, (_, _, rule_rows) in zip(raws, made, strict=True):
+        rule_rows.rows = list(range(at, at + len(rows)))
+        out.append(rule_rows)
+        at += len(rows)
+    return out
 
 
 def _rule1_rows(z: int, d: int, f: LinExpr, m: float, M: float) -> list[_Raw]:
@@ -448,6 +470,45 @@ def product_all(
     RuleRows
         The rows; ``meta`` has ``M_tilde``, ``m_tilde`` and ``tightened``.
     """
+    return _write_items(model, [label], [provenance],
+                        [_product_all_rows(model, z, deltas, f, label, bounds, tighten)])[0]
+
+
+def product_alls(
+    model: Model,
+    items: Sequence[tuple[Var, Sequence[Var], ExprLike]],
+    *,
+    labels: Sequence[str],
+    provenances: Sequence[str],
+    bounds: Sequence[tuple[float, float] | None] | None = None,
+) -> list[RuleRows]:
+    """:func:`product_all` for many ``(z, deltas, f)`` items, written as one batch.
+
+    The same rows, labels, provenance and meta as one call per item (item i labeled
+    ``labels[i]``, with ``provenances[i]`` and, if given, ``bounds[i]``); for a layout
+    that writes one product per component triple. Every item is checked before the first
+    row is written.
+    """
+    bounds = [None] * len(items) if bounds is None else list(bounds)
+    if not len(items) == len(labels) == len(provenances) == len(bounds):
+        raise ModelError("product_alls: items, labels, provenances and bounds must have one "
+                         "entry each")
+    return _write_items(model, labels, provenances, [
+        _product_all_rows(model, z, deltas, f, label, b, False)
+        for (z, deltas, f), label, b in zip(items, labels, bounds, strict=True)])
+
+
+def _product_all_rows(
+    model: Model,
+    z: Var,
+    deltas: Sequence[Var],
+    f: ExprLike,
+    label: str,
+    bounds: tuple[float, float] | None,
+    tighten: bool,
+) -> tuple[list[_RowSpec | _Raw], dict[str, Any], RuleRows]:
+    """The checks, m and M, and the rows of one rule 4 (the RuleRows' ``rows`` is filled
+    in when they are written)."""
     rule = "rule 4"
     _check_label(label)
     deltas = _check_deltas(model, deltas)
@@ -485,8 +546,7 @@ def product_all(
         tightened = True
     extra = {"M_tilde": M_tilde, "m_tilde": m_tilde, "n": n, "tightened": tightened}
     meta = {"m": m, "M": M, "sources": sources, "bounds_from": origin, **extra}
-    rows = _write(model, rule, label, provenance, specs, meta)
-    return RuleRows(rule, rows, m, M, sources, {"bounds_from": origin, **extra})
+    return specs, meta, RuleRows(rule, [], m, M, sources, {"bounds_from": origin, **extra})
 
 
 # ----------------------------------------------------------------------------
@@ -689,9 +749,8 @@ def conditional_equality(
         The two rows; m, M are the bounds of lhs − f(x); ``meta`` has the
         clamped ``M_plus`` and ``m_minus`` that the rows use.
     """
-    specs, meta, rule_rows = _conditional_equality_rows(model, lhs, f, deltas, label, bounds)
-    rule_rows.rows = _write(model, rule_rows.rule, label, provenance, specs, meta)
-    return rule_rows
+    return _write_items(model, [label], [provenance],
+                        [_conditional_equality_rows(model, lhs, f, deltas, label, bounds)])[0]
 
 
 def conditional_equalities(
@@ -711,19 +770,9 @@ def conditional_equalities(
     if not len(items) == len(labels) == len(provenances):
         raise ModelError("conditional_equalities: items, labels and provenances must have "
                          "one entry each")
-    made = [_conditional_equality_rows(model, lhs, f, deltas, label, None)
-            for (lhs, f, deltas), label in zip(items, labels, strict=True)]
-    rows = [row for specs, _, _ in made for row in specs]
-    at = model.add_rule_rows(
-        ["conditional equality"] * len(made), labels, [2] * len(made), provenances,
-        [meta for _, meta, _ in made],
-        ([r[0] for r in rows], [r[1] for r in rows], [r[2] for r in rows], [r[3] for r in rows]))
-    out = []
-    for _, _, rule_rows in made:
-        rule_rows.rows = [at, at + 1]
-        out.append(rule_rows)
-        at += 2
-    return out
+    return _write_items(model, labels, provenances, [
+        _conditional_equality_rows(model, lhs, f, deltas, label, None)
+        for (lhs, f, deltas), label in zip(items, labels, strict=True)])
 
 
 def _conditional_equality_rows(

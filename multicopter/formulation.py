@@ -300,9 +300,10 @@ class _Builder:
             else:
                 handles += self.model.add_columns(names, zeros, zeros, descriptions=descs,
                                                   group=group)
-        # Every column's handle by index, for d(k) and x(k) (blocks come in index order).
-        self._handles = sorted(handles, key=lambda v: v.index)
-        if [v.index for v in self._handles] != list(range(len(handles))):
+        # Every column's handle by index, for d(k) and x(k): the model was empty, and
+        # add_columns numbers the columns in the order they come.
+        self._handles = handles
+        if len(handles) != self.model.num_columns:
             raise AssertionError("internal: the layout's blocks do not cover the columns")
 
     def _descriptions(self) -> dict[str, str]:
@@ -530,16 +531,18 @@ class _Builder:
             zs, taus = self._time_constants_per_pair(P, M, B)
         else:
             zs = self.block("time_constant")
-            taus = []
-            for z, (p, m, b) in zip(zs, self._triples(), strict=True):
-                tau = self._tau_ms(p, m, b)
-                taus.append(tau)
+            triples = self._triples()
+            taus = [self._tau_ms(p, m, b) for p, m, b in triples]
+            for z, tau in zip(zs, taus, strict=True):
                 self.bound(z, 0, tau)
-                deltas = [P[p.number - 1], M[m.number - 1], B[b.number - 1]]
-                rules.product_all(self.model, z, deltas, LinExpr.of(tau),
-                                  label=f"eq35[p{p.number}m{m.number}b{b.number}]",
-                                  provenance=f"eqs. 32–39: time constant of (p{p.number}, "
-                                  f"m{m.number}, b{b.number}) = {tau:.4g} ms")
+            rules.product_alls(
+                self.model,
+                [(z, [P[p.number - 1], M[m.number - 1], B[b.number - 1]], LinExpr.of(tau))
+                 for z, (p, m, b), tau in zip(zs, triples, taus, strict=True)],
+                labels=[f"eq35[p{p.number}m{m.number}b{b.number}]" for p, m, b in triples],
+                provenances=[f"eqs. 32–39: time constant of (p{p.number}, m{m.number}, "
+                             f"b{b.number}) = {tau:.4g} ms"
+                             for (p, m, b), tau in zip(triples, taus, strict=True)])
         self.eq(self.x(16), LinExpr.sum(zs), "eq40", "eq. 40: time constant")
         self.bound(self.x(16), min(taus), max(taus))
         tau_max = self.a.max_time_constant_s

@@ -35,6 +35,7 @@ from milp.rules import (
     piecewise_linear,
     product,
     product_all,
+    product_alls,
 )
 
 ATOL = 1e-7  # comparisons of LP optima: HiGHS's primal feasibility tolerance
@@ -378,6 +379,35 @@ def test_conditional_equalities_write_what_one_call_per_item_writes():
     assert m.num_rows == 0
     with pytest.raises(ModelError, match="one entry each"):
         conditional_equalities(m, good, labels=["a"], provenances=[""])
+
+
+def test_product_alls_write_what_one_call_per_item_writes():
+    def items(model):
+        x = model.add_column("x", -1.0, 2.0)
+        zs = [model.add_column(f"z{i}", -10.0, 10.0) for i in range(3)]
+        ds = deltas_for(model, 3)
+        return [(zs[0], ds[:2], 2.0 * x - 1.0), (zs[1], ds, 3.0 * x + 2.0),
+                (zs[2], ds[:1], 4.0)]
+
+    bounds = [None, (-1.0, 8.0), None]
+    single, batch = Model(), Model()
+    one_by_one = [product_all(single, z, ds, f, label=f"p{i}", provenance=f"eq. {i}",
+                              bounds=b)
+                  for i, ((z, ds, f), b) in enumerate(zip(items(single), bounds, strict=True))]
+    together = product_alls(batch, items(batch), labels=["p0", "p1", "p2"],
+                            provenances=["eq. 0", "eq. 1", "eq. 2"], bounds=bounds)
+    assert batch.rows() == single.rows()
+    assert [(r.rule, r.rows, r.m, r.M, r.sources, r.meta) for r in together] == \
+        [(r.rule, r.rows, r.m, r.M, r.sources, r.meta) for r in one_by_one]
+    m = Model()
+    good = items(m)
+    with pytest.raises(ModelError, match="f must not contain the column 'z2'"):
+        # the second item's f is its own z: nothing is written
+        product_alls(m, [good[1], (good[2][0], good[2][1], 2.0 * good[2][0])],
+                     labels=["a", "b"], provenances=["", ""])
+    assert m.num_rows == 0
+    with pytest.raises(ModelError, match="one entry each"):
+        product_alls(m, good, labels=["a"], provenances=[""])
 
 
 # ----------------------------------------------------------------------------
