@@ -76,6 +76,44 @@ def measure(size: str, layouts: list[str], time_limit: float, seed: int) -> list
     return out
 
 
+def build_only(sizes: list[str], layouts: list[str], seed: int, repeat: int) -> list[list]:
+    """Build time (best of ``repeat``) beside HiGHS reading the same model's MPS file."""
+    import tempfile
+
+    import highspy
+
+    from milp.mps import write_mps
+
+    a = paper_assumptions()
+    out = []
+    for size in sizes:
+        p, m, b = (int(v) for v in size.split("x"))
+        cat = synthetic_catalog(p, m, b, seed=seed)
+        for layout in layouts:
+            spec = Spec(4, 0.0, "flight-time", layout)
+            builds, reads = [], []
+            for _ in range(repeat):
+                t0 = time.perf_counter()
+                form = build(cat, a, spec)
+                builds.append(time.perf_counter() - t0)
+            with tempfile.TemporaryDirectory() as tmp:
+                path = Path(tmp) / "model.mps"
+                write_mps(form.model, path)
+                for _ in range(repeat):
+                    t0 = time.perf_counter()
+                    h = highspy.Highs()
+                    h.setOptionValue("output_flag", False)
+                    h.readModel(str(path))
+                    reads.append(time.perf_counter() - t0)
+            mf = form.model.matrix()
+            out.append([size, layout, f"{mf.n} x {mf.m}", f"{min(builds):.3f}",
+                        f"{min(reads):.3f}", f"{min(builds) / min(reads):.2f}"])
+            print(f"{size} {layout}: build {min(builds):.3f} s, readModel {min(reads):.3f} s",
+                  file=sys.stderr, flush=True)
+            del form, mf
+    return out
+
+
 def table_row(r: dict) -> list:
     return [r["size"], r["layout"], f"{r['columns']} x {r['rows']}", f"{r['build_s']:.2f}",
             r["ours_status"], r["ours_nodes"], f"{r['ours_s']:.2f}", r["highs_status"],
@@ -135,7 +173,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--plot", metavar="FILE", help="also plot solve time against P·M·B (PNG)")
     ap.add_argument("--format", default="github")
+    ap.add_argument("--build-only", action="store_true",
+                    help="only time the builds (best of 3) beside HiGHS's readModel of their MPS")
     args = ap.parse_args(argv)
+    if args.build_only:
+        print(tabulate(build_only(args.sizes, args.layouts, args.seed, 3),
+                       headers=["catalog P x M x B", "layout", "columns x rows", "build s",
+                                "HiGHS readModel s", "build / readModel"],
+                       tablefmt=args.format))
+        return 0
     rows = []
     for size in args.sizes:
         rows += measure(size, args.layouts, args.time_limit, args.seed)
