@@ -57,7 +57,9 @@ and ``m_tilde``, rules 19a/19b also ``eps``), ``bounds_from`` (interval
 arithmetic or the caller) and ``sources``: every column of f with the
 ``(lower, upper)`` bounds that m and M were computed from. Hence
 :meth:`Model.big_m_values` lists every M together with where it came from.
-Each function returns a :class:`RuleRows` with the same information.
+Each function returns a :class:`RuleRows` with the same information. (The
+model stores one such record per rule application and spells out each row's
+label, provenance and meta when the row is read: :mod:`milp.rowstore`.)
 
 The rules
 ---------
@@ -69,6 +71,9 @@ The rules
   auxiliary column.
 - :func:`piecewise_linear`: the paper's approximation y ≈ g(x) of a positive
   increasing function (its Fig. 3), built from rules 1, 19a and 19b.
+- :func:`product_alls` and :func:`conditional_equalities`: the batch forms of
+  rule 4 and of the conditional equality, for layouts that apply them hundreds
+  of times (the same rows, written as one batch).
 
 In every rule f(x) is an affine expression (a :class:`~milp.model.LinExpr`,
 a :class:`~milp.model.Var` or a number).
