@@ -791,6 +791,9 @@ class Model:
                 not callable(metas) and len(metas) != k):
             raise ModelError("add_rule_rows: rules, labels, counts, provenances and metas "
                              "must have one entry per item")
+        if counts and (min(counts) < 0 or not all(
+                isinstance(n, (int, np.integer)) and not isinstance(n, bool) for n in counts)):
+            raise ModelError("add_rule_rows: counts must be whole numbers >= 0")
         _check_names("row", labels)
         taken = self._rows.item_clash(labels, counts)
         self._refuse_taken(taken)

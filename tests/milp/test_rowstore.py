@@ -131,6 +131,9 @@ def test_row_counts_must_match_the_numbers():
     m = three_columns()
     with pytest.raises(ModelError, match="2 rows for 3 counted"):
         m.add_rule_rows(["rule 1"], ["a"], [3], [""], [{}], csr(ROWS[:2]))
+    with pytest.raises(ModelError, match="counts must be whole numbers"):
+        m.add_rule_rows(["rule 1"] * 2, ["a", "b"], [3, -1], ["", ""], [{}, {}], csr(ROWS[:2]))
+    assert m.num_rows == 0
 
 
 @pytest.mark.parametrize("label, parts", [("a.r1", ("a", 1)), ("a.r1.r12", ("a.r1", 12)),
