@@ -19,7 +19,8 @@ with. So the store keeps two things apart:
   are made when a row is read (``explain``, an audit, an MPS export), not
   when it is written; a provenance head or meta may even be given as a
   function of the item's position, so that nothing at all is formatted
-  until somebody asks.
+  until somebody asks. The first read of every row keeps what it spelled
+  out, so a model read twice (an audit after an export) pays once.
 
 Labels stay unique across both kinds: the store indexes plain labels and
 item labels, and a plain label of the form ``L.rK`` is checked against item
@@ -159,6 +160,9 @@ class _Items:
     metas: Metas
     rows: int
     _firsts: list[int] | None = None
+    # every row's (labels, provenances, metas), spelled out by the first full read and kept:
+    # a model that is read once (an MPS export, an audit) is often read again
+    _spelled: tuple[list[str], list[str], list[dict[str, Any]]] | None = None
 
     def __len__(self) -> int:
         return self.rows
@@ -176,7 +180,7 @@ class _Items:
         self.metas += metas  # type: ignore[operator]
         added = counts[0] if len(counts) == 1 else sum(counts)
         self.rows += added
-        self._firsts = None
+        self._firsts = self._spelled = None
         return added
 
     def where(self, r: int) -> tuple[int, int]:
@@ -199,25 +203,46 @@ class _Items:
         return m(item) if callable(m) else m[item]
 
     def label(self, r: int) -> str:
+        if self._spelled is not None:
+            return self._spelled[0][r]
         item, k = self.where(r)
         return f"{self.labels[item]}.r{k}"
 
     def provenance(self, r: int) -> str:
+        if self._spelled is not None:
+            return self._spelled[1][r]
         item, k = self.where(r)
         head, rule, n = self.head(item), self.rules[item], self.counts[item]
         return f"{head}; {rule}, row {k} of {n}" if head else f"{rule}, row {k} of {n}"
 
     def meta(self, r: int) -> dict[str, Any]:
+        if self._spelled is not None:
+            return dict(self._spelled[2][r])
         item, k = self.where(r)
         return {"rule": self.rules[item], "row": f"{k} of {self.counts[item]}",
                 **self.item_meta(item)}
 
     def words(self, own_meta: bool = True) -> Iterator[tuple[str, str, dict[str, Any]]]:
-        """(label, provenance, meta) of every row, in order: each item's words made once.
+        """(label, provenance, meta) of every row, in order.
 
-        With ``own_meta=False`` a row's meta is its item's, shared by the item's rows and
-        without the ``"rule"`` and ``"row"`` entries (for a reader that only looks).
+        The first full read spells every row out and keeps the result. With
+        ``own_meta=False`` the metas are the kept dicts themselves, not copies (for a
+        reader that only looks).
         """
+        if self._spelled is None:
+            labels, provenances, metas = [], [], []
+            for label, provenance, meta in self._spell():
+                labels.append(label)
+                provenances.append(provenance)
+                metas.append(meta)
+            self._spelled = labels, provenances, metas
+        labels, provenances, metas = self._spelled
+        if not own_meta:
+            return zip(labels, provenances, metas, strict=True)
+        return zip(labels, provenances, map(dict, metas), strict=True)
+
+    def _spell(self) -> Iterator[tuple[str, str, dict[str, Any]]]:
+        """Every row's words made from its item's, each item's head and meta asked once."""
         positions: dict[int, list[str]] = {}
         for item, (label, rule, n) in enumerate(zip(self.labels, self.rules, self.counts,
                                                     strict=True)):
@@ -227,14 +252,13 @@ class _Items:
             if where is None:
                 where = positions[n] = [f"{k} of {n}" for k in range(1, n + 1)]
             for k, position in enumerate(where, start=1):
-                if own_meta:
-                    own = {"rule": rule, "row": position}
-                    own.update(meta)
-                    yield f"{label}.r{k}", prefix + position, own
-                else:
-                    yield f"{label}.r{k}", prefix + position, meta
+                own = {"rule": rule, "row": position}
+                own.update(meta)
+                yield f"{label}.r{k}", prefix + position, own
 
     def all_labels(self) -> list[str]:
+        if self._spelled is not None:
+            return self._spelled[0]
         return [f"{label}.r{k}" for label, n in zip(self.labels, self.counts, strict=True)
                 for k in range(1, n + 1)]
 
@@ -444,8 +468,8 @@ class RowStore:
     def words(self, own_meta: bool = True) -> Iterator[tuple[str, str, dict[str, Any]]]:
         """(label, provenance, meta) of every row in index order, without searching.
 
-        ``own_meta=False``: each row's meta may be shared with other rows and lack its
-        ``"rule"`` and ``"row"`` entries; read it, do not change it.
+        ``own_meta=False``: a row's meta may be the store's own dict, shared with other
+        rows of its rule; read it, do not change it.
         """
         return chain.from_iterable(chunk.words(own_meta) for chunk in self._words)
 

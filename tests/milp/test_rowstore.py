@@ -161,3 +161,18 @@ def test_reading_all_rows_at_once_equals_reading_them_one_by_one():
                 for key in ("M", "m", "M_tilde", "m_tilde") if r.meta.get(key) is not None]
     assert m.big_m_values() == expected
     assert m.row("s.r1").meta == {"rule": "rule 4", "row": "1 of 1", "m_tilde": -2.0}
+
+
+def test_words_kept_after_a_full_read_stay_right_as_rows_are_added():
+    m = three_columns()
+    m.add_rule_rows(["rule 1"], ["a"], [2], ["eq. 7"], [{"M": 2.0}], ([[0], [1]], [[1.0], [1.0]],
+                                                                         [0.0, 0.0], [1.0, 1.0]))
+    first = m.rows()  # spells the item's words out and keeps them
+    first[0].meta["M"] = -1.0  # a reader's change stays in its own record
+    assert m.row("a.r1").meta["M"] == 2.0 and m.big_m_values()[0] == ("a.r1", "eq. 7; rule 1, "
+                                                                       "row 1 of 2", 2.0)
+    m.add_rule_rows(["rule 4"], ["b"], [1], ["eq. 8"], [{"M": 3.0}], ([[2]], [[1.0]], [0.0],
+                                                                      [1.0]))
+    assert m.rows() == [m.row(i) for i in range(3)]
+    assert m.row_labels == ["a.r1", "a.r2", "b.r1"]
+    assert m.row("b.r1").provenance == "eq. 8; rule 4, row 1 of 1"
