@@ -956,6 +956,33 @@ class PiecewiseLinear:
                 worst = max(worst, -float(res.fun))
         return worst
 
+    def max_secant_error(self, derivative_inverse: Callable[[np.ndarray], np.ndarray],
+                         x_range: tuple[float, float] | None = None) -> float:
+        """max (approximation − g) over [0, x_max] (or ``x_range``) for a convex g, in
+        closed form.
+
+        A secant of a convex g lies above g on its region, and the gap aᵢx + kᵢ − g(x) is
+        concave there, largest where g′(x) = aᵢ, i.e. at x = (g′)⁻¹(aᵢ) (clipped to the
+        region). ``derivative_inverse`` is (g′)⁻¹ on arrays. Unlike :meth:`max_error`, no
+        search: the bound holds for every x of every region, which a certificate needs.
+        ``x_range`` (x's column bounds, say) leaves out the regions x cannot reach.
+        """
+        lo, hi = self.breakpoints_x[:-1], self.breakpoints_x[1:]
+        if x_range is not None:
+            reach = (hi >= x_range[0]) & (lo <= x_range[1])
+            lo = np.maximum(lo, x_range[0])[reach]
+            hi = np.minimum(hi, x_range[1])[reach]
+        else:
+            reach = np.ones(len(lo), dtype=bool)
+        with np.errstate(all="ignore"):
+            t = np.clip(np.nan_to_num(derivative_inverse(self.slopes[reach]), nan=0.0), lo, hi)
+        gap = self.slopes[reach] * t + self.intercepts[reach] - _on_grid(self.g, t)
+        if gap.size == 0:
+            return 0.0
+        # The rounding of the secants' own coefficients, so the bound stays on the safe side.
+        slack = 1e-12 * float(np.max(np.abs(self.breakpoints_y)))
+        return float(max(0.0, float(np.max(gap)))) * (1.0 + 1e-9) + slack
+
     def _check_x(self, x: float) -> float:
         x = float(x)
         if not 0.0 <= x <= self.x_max:
@@ -1019,6 +1046,30 @@ def _breakpoints(
     return xs, ys
 
 
+def _given_breakpoints(
+    g: Callable[[float], float],
+    x_max: float,
+    n_regions: int,
+    breakpoints: Sequence[float],
+    values: Sequence[float] | None,
+    name: str,
+) -> tuple[np.ndarray, np.ndarray]:
+    """x_k as given and y_k as given (default g(x_k)), checked: 0 = x_0 < … < x_N = x_max,
+    y increasing."""
+    xs = np.asarray(breakpoints, dtype=float)
+    if xs.shape != (n_regions + 1,):
+        raise ModelError(f"{name}: {xs.size} breakpoints given for {n_regions} regions "
+                         f"(need {n_regions + 1})")
+    if not (np.all(np.isfinite(xs)) and xs[0] == 0.0 and xs[-1] == x_max
+            and np.all(np.diff(xs) > 0.0)):
+        raise ModelError(f"{name}: breakpoints must increase strictly from 0 to x_max = {x_max}")
+    ys = _on_grid(g, xs) if values is None else np.asarray(values, dtype=float)
+    if ys.shape != xs.shape or not (np.all(np.isfinite(ys)) and np.all(np.diff(ys) > 0.0)):
+        raise ModelError(f"{name}: the values at the breakpoints must be finite and strictly "
+                         "increasing, one per breakpoint")
+    return xs, ys
+
+
 def piecewise_linear(
     model: Model,
     x: Var,
@@ -1034,6 +1085,8 @@ def piecewise_linear(
     eps: float | None = None,
     g_inverse: Callable[[float], float] | None = None,
     secant_cuts: bool = False,
+    breakpoints: Sequence[float] | None = None,
+    breakpoint_values: Sequence[float] | None = None,
 ) -> PiecewiseLinear:
     r"""y ≈ g(x) on [0, x_max] with N regions equally spaced on the y-axis (Fig. 3).
 
@@ -1107,6 +1160,16 @@ def piecewise_linear(
         below a convex approximation (above a concave one): recorded in the
         structure, used by :class:`milp.bnb.cuts.SecantCuts`. Worth it where the
         objective's bound runs through y; it adds no row to the model.
+    breakpoints : sequence of float, optional
+        The N + 1 breakpoints x_0 = 0 < x_1 < … < x_N = x_max themselves, in
+        place of the equal spacing in y. The approximation is exact at every
+        breakpoint (both neighbouring secants pass through (x_k, g(x_k))), so a
+        caller who knows the finitely many x its model can take puts the
+        breakpoints there and the approximation is exact wherever it is used.
+    breakpoint_values : sequence of float, optional
+        With ``breakpoints``: the approximation's value at each, in place of
+        g(x_k) (strictly increasing). :func:`tangent_breakpoints` gives the
+        breakpoints and values of the envelope of g's tangents.
 
     Returns
     -------
@@ -1128,11 +1191,16 @@ def piecewise_linear(
             raise ModelError(f"{name}: {argname} must be a column handle (Var)")
     if x.index == y.index:
         raise ModelError(f"{name}: x and y must be different columns")
-    xs, ys = _breakpoints(g, x_max, n_regions, g_inverse, name)
+    if breakpoint_values is not None and breakpoints is None:
+        raise ModelError(f"{name}: breakpoint_values need breakpoints")
+    if breakpoints is None:
+        xs, ys = _breakpoints(g, x_max, n_regions, g_inverse, name)
+    else:
+        xs, ys = _given_breakpoints(g, x_max, n_regions, breakpoints, breakpoint_values, name)
     slopes = np.diff(ys) / np.diff(xs)
     intercepts = ys[:-1] - slopes * xs[:-1]
 
-    height = float(ys[1] - ys[0])
+    height = float(np.min(np.diff(ys)))
     eps = 0.0 if eps is None else float(eps)
     if not (math.isfinite(eps) and eps >= 0.0):
         raise ModelError(f"{name}: eps must be a finite number >= 0, got {eps}")
@@ -1335,3 +1403,257 @@ def _single_row(
     meta = {"rule": rule, "row": "1 of 1"}
     i = model.add_row(expr, "==", rhs, label=label, provenance=provenance, meta=meta)
     return RuleRows(rule, [i], None, None, {})
+
+
+def tangent_points(values: Sequence[float] | np.ndarray, x_max: float = math.inf, *,
+                   merge_relative: float = 1e-6) -> np.ndarray:
+    """The distinct values in (0, x_max], sorted, those closer than ``merge_relative``
+    (relative) to the previous one left out.
+
+    A tangent at a within a relative δ of x underestimates a smooth convex g at x by about
+    g″(x)·(δx)²/2: for δ = 1e-6, some 1e-12 of g(x) for the powers used here.
+    """
+    v = np.unique(np.asarray(values, dtype=float).ravel())
+    if v.size and not (np.all(np.isfinite(v)) and v[0] > 0.0 and v[-1] <= x_max):
+        raise ModelError(f"tangent points must lie in (0, x_max = {x_max}]")
+    keep: list[float] = []
+    for t in v.tolist():
+        if not keep or t > keep[-1] * (1.0 + merge_relative):
+            keep.append(t)
+    return np.array(keep)
+
+
+def tangent_breakpoints(
+    points: Sequence[float] | np.ndarray,
+    x_max: float,
+    n_regions: int,
+    g: Callable[[float], float],
+    derivative: Callable[[float], float],
+) -> tuple[np.ndarray, np.ndarray]:
+    r"""Breakpoints and values for :func:`piecewise_linear` that make it the envelope of the
+    tangents of a convex g at given points.
+
+    The largest of the tangents ℓₐ(x) = g(a) + g′(a)(x − a) at points a₁ < … < aₙ is a
+    convex piecewise-linear function: tangent i rules between the crossings
+    cᵢ₋₁ < aᵢ < cᵢ of tangent i with its neighbours. It equals g at every aᵢ and lies
+    below g everywhere else, since a convex g lies above each tangent. Used as the
+    approximation, it is exact at every aᵢ, each aᵢ lies inside one region (no
+    breakpoint sits on it, so no point has two representations), and the model stays a
+    relaxation of y = g(x): its bound is a valid bound of the exact problem.
+
+    While there are fewer than ``n_regions`` points, a tangent is added where the envelope
+    lies furthest below g (at the crossing with the largest gap, or at the domain's ends),
+    which tightens the relaxation and changes nothing at the given points.
+
+    Parameters
+    ----------
+    points : array of float
+        Strictly increasing, in (0, x_max] (see :func:`tangent_points`); at most
+        ``n_regions`` of them.
+    x_max : float
+        The domain is [0, x_max].
+    n_regions : int
+        The number of regions (= tangents) to make.
+    g, derivative : callable
+        The convex, increasing function and its derivative.
+
+    Returns
+    -------
+    (breakpoints_x, breakpoints_y) : numpy.ndarray
+        n_regions + 1 breakpoints from 0 to x_max and the envelope's value at each.
+    """
+    pts = [float(a) for a in np.asarray(points, dtype=float).ravel()]
+    if not pts or len(pts) > n_regions:
+        raise ModelError(f"{len(pts)} tangent points for {n_regions} regions")
+    if not (pts[0] > 0.0 and pts[-1] <= x_max and all(b > a for a, b in zip(pts, pts[1:],
+                                                                             strict=False))):
+        raise ModelError(f"tangent points must increase strictly within (0, x_max = {x_max}]")
+
+    def line(a: float) -> tuple[float, float]:
+        slope = float(derivative(a))
+        return slope, float(g(a)) - slope * a
+
+    def crossing(a: float, b: float) -> float:
+        (sa, ka), (sb, kb) = line(a), line(b)
+        c = (kb - ka) / (sa - sb) if sa != sb else 0.5 * (a + b)
+        return min(max(c, a), b)  # rounding may put it a hair outside [a, b]
+
+    def gap(c: float, a: float) -> float:
+        s, k = line(a)
+        return float(g(c)) - (s * c + k)
+
+    # The widest gaps first: (−gap, where to add a tangent); the ends count as gaps too.
+    while len(pts) < n_regions:
+        candidates = [(gap(0.5 * pts[0], pts[0]), 0.5 * pts[0])]
+        if pts[-1] < x_max:
+            mid = 0.5 * (pts[-1] + x_max)
+            candidates.append((gap(mid, pts[-1]), mid))
+        for a, b in zip(pts, pts[1:], strict=False):
+            c = crossing(a, b)
+            if a < c < b:
+                candidates.append((gap(c, a), c))
+        _, at = max(candidates)
+        if at in pts:
+            break
+        pts = sorted([*pts, at])
+    if len(pts) < n_regions:
+        raise ModelError(f"could not place {n_regions} distinct tangents on [0, {x_max}]")
+    xs = [0.0] + [crossing(a, b) for a, b in zip(pts, pts[1:], strict=False)] + [float(x_max)]
+    lines = [line(a) for a in pts]
+    ys = [lines[0][0] * xs[0] + lines[0][1]]
+    ys += [s * x + k for (s, k), x in zip(lines, xs[1:], strict=True)]
+    return np.array(xs), np.array(ys)
+
+
+@dataclass
+class TangentEnvelope:
+    """The rows y ≥ g(a) + g′(a)·(x − a) of a convex g at its tangent points a.
+
+    Attributes
+    ----------
+    name : str
+        Row labels are ``f"{name}.t{k}"``.
+    x, y : Var
+        The argument and the value bounded from below.
+    g, derivative : callable
+        The convex function and its derivative.
+    points : list of float
+        The tangent points, in the order their rows were written.
+    rows : list of int
+        One row per point.
+    provenance : str
+        The head of each row's provenance.
+    """
+
+    name: str
+    x: Var
+    y: Var
+    g: Callable[[float], float]
+    derivative: Callable[[float], float]
+    points: list[float]
+    rows: list[int]
+    provenance: str = ""
+
+    def value(self, x: float) -> float:
+        """The envelope at x: the largest tangent, the least y the rows allow."""
+        return max(float(self.g(a)) + float(self.derivative(a)) * (x - a) for a in self.points)
+
+    def is_exact_at(self, x: float, rel_tol: float = 1e-12) -> bool:
+        """Whether the envelope equals g at x (to ``rel_tol``): some tangent touches there."""
+        gx = float(self.g(x))
+        return gx - self.value(x) <= rel_tol * max(1.0, abs(gx))
+
+    def add_point(self, model: Model, a: float) -> int:
+        """Write the tangent at one more point (a refinement); return its row index."""
+        k = len(self.points) + 1
+        row = _tangent_row(model, self, float(a), k)
+        self.points.append(float(a))
+        self.rows.append(row)
+        return row
+
+
+def _tangent_row(model: Model, env: TangentEnvelope, a: float, k: int) -> int:
+    ga, slope = float(env.g(a)), float(env.derivative(a))
+    if not (math.isfinite(ga) and math.isfinite(slope)):
+        raise ModelError(f"{env.name}: g({a}) = {ga} or g'({a}) = {slope} is not finite")
+    head = f"{env.provenance}; " if env.provenance else ""
+    return model.add_row(
+        LinExpr({env.y.index: 1.0, env.x.index: -slope}) if slope else LinExpr({env.y.index: 1.0}),
+        ">=", ga - slope * a, label=f"{env.name}.t{k}",
+        provenance=f"{head}tangent of the convex g at x = {a:.10g}: y ≥ g(a) + g′(a)(x − a), "
+        f"g(a) = {ga:.10g}, g′(a) = {slope:.10g}",
+        meta={"rule": "tangent", "row": "1 of 1", "point": a, "g": ga, "slope": slope})
+
+
+def tangent_envelope(
+    model: Model,
+    x: Var,
+    y: Var,
+    g: Callable[[float], float],
+    derivative: Callable[[float], float],
+    points: Sequence[float] | np.ndarray,
+    *,
+    name: str,
+    provenance: str = "",
+) -> TangentEnvelope:
+    r"""y ≥ g(x) for a convex g, as the tangents at given points (an outer approximation).
+
+    A convex g lies above each of its tangents, g(x) ≥ g(a) + g′(a)(x − a), so
+    the rows
+
+        y − g′(a)·x ≥ g(a) − a·g′(a)        (one per tangent point a)
+
+    hold at every point with y = g(x): they relax y = g(x) and never exclude it.
+    Where a model only needs y as small as possible (y is minimised, or every
+    row it enters is easier with a smaller y), the least y they allow is the
+    largest tangent, which equals g(x) wherever x is a tangent point. So if x
+    can take only finitely many values and each is a tangent point, the
+    envelope is exact at every one of them, without a boolean; elsewhere it
+    underestimates g, which keeps the model a relaxation (its bound is a valid
+    bound of the exact problem). :meth:`TangentEnvelope.add_point` adds a
+    tangent where a solution shows the envelope below g.
+
+    Parameters
+    ----------
+    model : Model
+    x, y : Var
+        The argument and the column that must be at least g(x).
+    g, derivative : callable
+        The convex function and its derivative (float → float).
+    points : array of float
+        The tangent points (each finite, where g and g′ are finite).
+    name : str
+        Row labels ``f"{name}.t1"``, ``f"{name}.t2"``, …
+    provenance : str
+        The head of each row's provenance.
+
+    Returns
+    -------
+    TangentEnvelope
+    """
+    _check_label(name, "name")
+    for v, argname in ((x, "x"), (y, "y")):
+        if not isinstance(v, Var):
+            raise ModelError(f"{name}: {argname} must be a column handle (Var)")
+    if x.index == y.index:
+        raise ModelError(f"{name}: x and y must be different columns")
+    pts = [float(a) for a in np.asarray(points, dtype=float).ravel()]
+    if not pts:
+        raise ModelError(f"{name}: at least one tangent point is needed")
+    env = TangentEnvelope(name, x, y, g, derivative, [], [], provenance)
+    for a in pts:
+        env.add_point(model, a)
+    return env
+
+
+def forbid_combination(
+    model: Model,
+    required: Sequence[Var],
+    forbidden: Sequence[Var],
+    *,
+    label: str,
+    provenance: str = "",
+    meta: dict[str, Any] | None = None,
+) -> int:
+    r"""[δ₁ ∧ … ∧ δₖ] → [Σ_{j∈S} δⱼ = 0] for booleans S of which at most one is 1.
+
+    The row Σᵢ δᵢ + Σ_{j∈S} δⱼ ≤ k: with all k required booleans on it forces
+    every δⱼ of S off; with one of them off it reads Σ_S δⱼ ≤ 1 (or less),
+    which holds since S lies in one at-most-one group (a one-hot row, say the
+    batteries of eq. 14). No big-M: it is exact at every boolean point. With S
+    empty it reads Σᵢ δᵢ ≤ k, which always holds, so nothing is written and −1
+    is returned.
+    """
+    _check_label(label)
+    required, forbidden = list(required), list(forbidden)
+    if not required:
+        raise ModelError(f"{label}: at least one required boolean is needed")
+    _check_deltas(model, required, "required")
+    if not forbidden:
+        return -1
+    _check_deltas(model, forbidden, "forbidden")
+    expr = LinExpr({v.index: 1.0 for v in (*required, *forbidden)})
+    if len(expr.terms) != len(required) + len(forbidden):
+        raise ModelError(f"{label}: required and forbidden booleans must be distinct")
+    return model.add_row(expr, "<=", float(len(required)), label=label, provenance=provenance,
+                         meta={**(meta or {}), "rule": "forbidden combination", "row": "1 of 1"})

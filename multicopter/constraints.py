@@ -63,18 +63,24 @@ from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass
 from typing import TYPE_CHECKING, Any
 
-from milp import LinExpr
+import numpy as np
+
+from milp import LinExpr, rules
 
 from . import physics
 from .assumptions import Assumptions
 from .catalog import Battery, Catalog, Motor, Propeller
-from .design import DesignPoint, best, enumerate_designs
+from .design import DesignPoint, best, enumerate_designs, hover_table
 from .errors import UserInputError
 
 if TYPE_CHECKING:
     from .formulation import Spec
 
 OPERATING_POINTS = ("hover", "full-throttle")
+DEFAULT_MAX_HOVER_THROTTLE = 1.0
+"""The command line's flyability limit: hover within the pack voltage."""
+MAX_HOVER_THROTTLE = 10.0
+"""The largest --max-hover-throttle taken (a limit above that is a typing error)."""
 """Where the datasheet current and power limits are applied."""
 
 LIMIT_LABELS = (
@@ -86,6 +92,7 @@ LIMIT_LABELS = (
     "limit_min_thrust_to_weight",
     "limit_max_price",
     "limit_max_mass",
+    "limit_max_hover_throttle",
 )
 """The row label of each limit, in the order of :class:`DesignLimits`' fields."""
 
@@ -123,6 +130,10 @@ class DesignLimits:
         Upper bound on x₃.
     max_mass_kg : float, optional
         Upper bound on the take-off mass x₁ + m_L.
+    max_hover_throttle : float, optional
+        F: the hover voltage (eqs. 4–6 with the full weight, frame included) at most F times
+        the pack voltage of eq. 67 (``--max-hover-throttle``, 1.0 on the command line unless
+        ``--allow-unflyable``): a design the pack cannot hold in hover is not a design.
     """
 
     min_flight_time_min: float | None = None
@@ -133,6 +144,7 @@ class DesignLimits:
     min_thrust_to_weight: float | None = None
     max_price_usd: float | None = None
     max_mass_kg: float | None = None
+    max_hover_throttle: float | None = None
 
     def __post_init__(self) -> None:
         _positive(self.min_flight_time_min, "--min-flight-time", "minutes")
@@ -143,6 +155,11 @@ class DesignLimits:
         _positive(self.min_thrust_to_weight, "--min-thrust-to-weight", "a ratio")
         _positive(self.max_price_usd, "--max-price", "USD")
         _positive(self.max_mass_kg, "--max-mass", "kg")
+        _positive(self.max_hover_throttle, "--max-hover-throttle", "a share of the pack voltage")
+        if self.max_hover_throttle is not None and self.max_hover_throttle > MAX_HOVER_THROTTLE:
+            raise UserInputError(
+                f"--max-hover-throttle {self.max_hover_throttle:g}: must be at most "
+                f"{MAX_HOVER_THROTTLE:g} (hover voltage / pack voltage; 1 = the full pack)")
 
     @property
     def active(self) -> list[str]:
@@ -172,6 +189,8 @@ class DesignLimits:
             out.append(f"price ≤ {self.max_price_usd:g} USD")
         if self.max_mass_kg is not None:
             out.append(f"take-off mass ≤ {self.max_mass_kg:g} kg")
+        if self.max_hover_throttle is not None:
+            out.append(f"hover throttle ≤ {100 * self.max_hover_throttle:g} % of the pack voltage")
         return out
 
     def to_json(self) -> dict[str, Any]:
@@ -200,6 +219,13 @@ def add_limit_arguments(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--max-price", type=float, metavar="USD", help="price x3 at most USD")
     g.add_argument("--max-mass", type=float, metavar="KG",
                    help="take-off mass (x1 + payload) at most KG")
+    g.add_argument("--max-hover-throttle", type=float, metavar="F", default=None,
+                   help="hover voltage at most F times the pack voltage (default "
+                   f"{DEFAULT_MAX_HOVER_THROTTLE:g}: every design must be able to hover; "
+                   f"at most {MAX_HOVER_THROTTLE:g})")
+    g.add_argument("--allow-unflyable", action="store_true",
+                   help="drop the hover limit: the paper's model as printed, which admits "
+                   "designs the pack cannot hold in hover")
 
 
 def limits_from_args(args: argparse.Namespace) -> DesignLimits | None:
@@ -211,6 +237,13 @@ def limits_from_args(args: argparse.Namespace) -> DesignLimits | None:
         A value that is not a positive finite number, naming the flag.
     """
     tau_ms = getattr(args, "max_time_constant", None)
+    throttle = getattr(args, "max_hover_throttle", None)
+    if getattr(args, "allow_unflyable", False):
+        if throttle is not None:
+            raise UserInputError("--allow-unflyable drops the hover limit that "
+                                 "--max-hover-throttle sets: give one of them")
+    elif hasattr(args, "max_hover_throttle"):
+        throttle = DEFAULT_MAX_HOVER_THROTTLE if throttle is None else throttle
     limits = DesignLimits(
         min_flight_time_min=getattr(args, "min_flight_time", None),
         max_time_constant_s=None if tau_ms is None else _ms_to_s(tau_ms),
@@ -220,6 +253,7 @@ def limits_from_args(args: argparse.Namespace) -> DesignLimits | None:
         min_thrust_to_weight=getattr(args, "min_thrust_to_weight", None),
         max_price_usd=getattr(args, "max_price", None),
         max_mass_kg=getattr(args, "max_mass", None),
+        max_hover_throttle=throttle,
     )
     return limits if limits else None
 
@@ -356,6 +390,9 @@ def limit_checks(point: DesignPoint, catalog: Catalog, assumptions: Assumptions,
     if limits.max_mass_kg is not None:
         out.append(LimitCheck(LIMIT_LABELS[7], point.total_mass_kg + point.payload_kg,
                               limits.max_mass_kg, upper=True))
+    if limits.max_hover_throttle is not None:
+        out.append(LimitCheck(LIMIT_LABELS[8], point.hover_throttle, limits.max_hover_throttle,
+                              upper=True))
     return out
 
 
@@ -474,6 +511,8 @@ class _LimitRows:
             self.row(self.b.x(1), "<=", m - self.payload, LIMIT_LABELS[7],
                      f"designer limit: take-off mass x1 + m_L ≤ {m:g} kg (x1 of eq. 17, "
                      f"m_L = {self.payload:g} kg)")
+        if L.max_hover_throttle is not None:
+            self.hover_throttle(L.max_hover_throttle)
         return self.labels
 
     # -- helpers --
@@ -610,3 +649,42 @@ class _LimitRows:
                  f"designer limit: thrust-to-weight at full throttle ≥ {ratio:g}: N_a F_max "
                  "(eq. 1 at the full-throttle speed of eqs. 3–6, one constant per triple, "
                  f"through the time-constant columns of eq. 35) ≥ {ratio:g}·x4 (eq. 19)")
+
+    def hover_throttle(self, limit: float) -> None:
+        """One row per (propeller, motor) forbidding the batteries it cannot hover on.
+
+        The hover throttle is one constant per triple (the hover thrust depends on the whole
+        design's mass), so the exact rule is a list of forbidden triples. Batteries are one-hot
+        (eq. 14), so the triples of one (p, m) pair go in one row,
+        δ_p + δ_m + Σ_{b too weak} δ_b ≤ 2 (:func:`milp.rules.forbid_combination`): no big-M,
+        exact at every boolean point, at most P·M rows in every layout.
+        """
+        throttle = self.b.hover.throttle
+        for i, p in enumerate(self.props):
+            for j, m in enumerate(self.motors):
+                weak = [self.B[k] for k in np.flatnonzero(throttle[i, j] > limit)]
+                label = f"{LIMIT_LABELS[8]}[p{p.number}m{m.number}]"
+                row = rules.forbid_combination(
+                    self.model, [self.P[i], self.M[j]], weak, label=label,
+                    meta={"family": "designer limit"},
+                    provenance=f"designer limit: hover throttle ≤ {limit:g} (the hover voltage "
+                    "of eqs. 4–6 over the pack voltage of eq. 67): propeller "
+                    f"{p.number} with motor {m.number} cannot hover on batteries "
+                    + ", ".join(str(int(k) + 1) for k in np.flatnonzero(throttle[i, j] > limit)))
+                if row >= 0:
+                    self.labels.append(label)
+
+
+def hover_diagnosis(catalog: Catalog, assumptions: Assumptions, spec: Spec) -> str | None:
+    """One line when no design of the catalog can hover within the spec's throttle limit."""
+    limit = spec.limits.max_hover_throttle if spec.limits else None
+    if limit is None:
+        return None
+    throttle = hover_table(catalog, assumptions, spec.n_actuators, spec.payload_kg).throttle
+    least = float(throttle.min())
+    if least <= limit:
+        return None
+    p, m, b = (int(v) + 1 for v in np.unravel_index(int(np.argmin(throttle)), throttle.shape))
+    return (f"no design can hover at {spec.payload_kg:g} kg with N_a = {spec.n_actuators}: the "
+            f"best, ({p}, {m}, {b}), needs {100 * least:.0f} % throttle (limit "
+            f"{100 * limit:g} %)")

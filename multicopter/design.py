@@ -87,6 +87,12 @@ class DesignPoint:
         [x₁₃, x₁₄] eqs. 58–59.
     motor_current_a : float
         Hover armature current T / K_t (eqs. 3, 6), against the motor's i_max.
+    hover_voltage_v : float
+        The motor voltage that holds the hover speed (eqs. 4–6 at dω/dt = 0,
+        V = K_e ω + R_a T / K_t) with the full weight, frame included (x₄/N_a).
+    hover_throttle : float
+        hover_voltage_v / current_voltage_v: the share of the pack voltage hover needs; above 1
+        the design cannot hover (see :attr:`flyable`).
     meets_flight_time, meets_time_constant : bool
         The paper's constraints eqs. 70–71 (x₂₀ ≥ x₁₉) and eq. 41 (x₁₆ ≤ τ_max).
     within_motor_current, within_motor_power, within_battery_current : bool
@@ -130,6 +136,8 @@ class DesignPoint:
     roll_inertia_kg_m2: float
     pitch_inertia_kg_m2: float
     motor_current_a: float
+    hover_voltage_v: float
+    hover_throttle: float
     meets_flight_time: bool
     meets_time_constant: bool
     within_motor_current: bool
@@ -150,6 +158,11 @@ class DesignPoint:
     def speed_rps(self) -> float:
         """Hover speed n = √x₅ [rev/s] (full mass, frame included)."""
         return math.sqrt(self.n2_rps2)
+
+    @property
+    def flyable(self) -> bool:
+        """Whether the pack can hold hover: :attr:`hover_throttle` at most 1."""
+        return self.hover_throttle <= 1.0
 
     @property
     def feasible(self) -> bool:
@@ -269,6 +282,23 @@ def _time_constant(p: Any, m: Any, b: Any, na: int, payload_kg: float, a: Assump
     return thrust_tau, n_tau, d_omega, inertia, tau
 
 
+def _hover_motor(p: Any, m: Any, b: Any, na: int, payload_kg: float, a: Assumptions,
+                 options: ModelOptions) -> tuple[Any, Any, Any, Any]:
+    """Eqs. 19–22 and 3–6 at hover: n² [rev²/s²], the armature current T/K_t [A], the
+    holding voltage [V] and the throttle (that voltage over the pack's of eq. 67), for records
+    as :func:`_hover` takes them: the one place the hover operating point is written."""
+    rho = a.air_density_kg_m3
+    thrust = _hover(p, m, b, na, payload_kg, a, options)[-1]
+    n2 = physics.n_squared_for_thrust(thrust, p.ct, rho, p.diameter_m)  # eqs. 20-22
+    n = np.sqrt(n2)
+    torque = physics.torque_nm(p.cp, rho, n, p.diameter_m)  # eq. 3
+    current = torque / m.kt_nm_per_a  # eq. 6
+    voltage = physics.holding_voltage_v(m.kt_nm_per_a, m.resistance_ohm, physics.TWO_PI * n,
+                                        torque)
+    throttle = voltage / (a.current_voltage_factor * b.voltage_v)
+    return n2, current, voltage, throttle
+
+
 class _Stacked:
     """One attribute array per field of a list of components, shaped to broadcast."""
 
@@ -303,6 +333,50 @@ def time_constants_s(
     tau = _time_constant(p, m, b, n_actuators, payload_kg, assumptions, options, thrust)[-1]
     return np.broadcast_to(tau, (len(catalog.propellers), len(catalog.motors),
                                  len(catalog.batteries))).copy()
+
+
+@dataclass(frozen=True)
+class HoverTable:
+    """The hover operating point of every design of a catalog, arrays indexed [p, m, b].
+
+    Attributes
+    ----------
+    n2_rps2 : numpy.ndarray
+        x₅, hover speed squared (eqs. 20–22) [rev²/s²].
+    motor_current_a : numpy.ndarray
+        Armature current per motor at hover (eqs. 3, 6) [A].
+    voltage_v : numpy.ndarray
+        The motor voltage that holds hover (eqs. 4–6) [V].
+    throttle : numpy.ndarray
+        voltage_v over the pack voltage of eq. 67 [1].
+    """
+
+    n2_rps2: np.ndarray
+    motor_current_a: np.ndarray
+    voltage_v: np.ndarray
+    throttle: np.ndarray
+
+
+def hover_table(
+    catalog: Catalog,
+    assumptions: Assumptions,
+    n_actuators: int,
+    payload_kg: float,
+    *,
+    options: ModelOptions = PAPER_READING,
+) -> HoverTable:
+    """:func:`evaluate`'s hover quantities for every (propeller, motor, battery), as arrays.
+
+    The formulation needs them for all P·M·B designs at once: the n² values its
+    approximations are made exact at, and the throttle of the flyability rows.
+    """
+    _check_inputs(n_actuators, payload_kg)
+    shape = (len(catalog.propellers), len(catalog.motors), len(catalog.batteries))
+    p = _Stacked(catalog.propellers, 0)
+    m = _Stacked(catalog.motors, 1)
+    b = _Stacked(catalog.batteries, 2)
+    values = _hover_motor(p, m, b, n_actuators, payload_kg, assumptions, options)
+    return HoverTable(*(np.broadcast_to(v, shape).copy() for v in values))
 
 
 def evaluate(
@@ -354,7 +428,8 @@ def evaluate(
     price = na * (p.price_usd + m.price_usd) + b.price_usd  # eq. 18
     price_paper = na * m.price_usd + b.price_usd
 
-    n2 = float(physics.n_squared_for_thrust(thrust, p.ct, rho, p.diameter_m))  # eqs. 20-22
+    n2, motor_current, hover_voltage, hover_throttle = (
+        float(v) for v in _hover_motor(p, m, b, na, payload_kg, a, options))  # eqs. 20-22, 3-6
     n3 = n2**1.5  # eq. 60
     n = math.sqrt(n2)
     power = float(physics.power_w(p.cp, rho, n, p.diameter_m))  # eqs. 61-63
@@ -373,7 +448,6 @@ def evaluate(
     frame_roll = physics.frame_axis_inertia_kg_m2(m_f, arm, roll_d)  # eqs. 52-54
     frame_pitch = physics.frame_axis_inertia_kg_m2(m_f, arm, pitch_d)  # eqs. 55-57
 
-    motor_current = float(physics.torque_nm(p.cp, rho, n, p.diameter_m)) / m.kt_nm_per_a
     return DesignPoint(
         propeller=p.number,
         motor=m.number,
@@ -411,6 +485,8 @@ def evaluate(
         roll_inertia_kg_m2=act_roll + frame_roll,  # eq. 58
         pitch_inertia_kg_m2=act_pitch + frame_pitch,  # eq. 59
         motor_current_a=motor_current,
+        hover_voltage_v=hover_voltage,
+        hover_throttle=hover_throttle,
         meets_flight_time=b.capacity_ah >= required_ah,
         meets_time_constant=tau <= a.max_time_constant_s,
         within_motor_current=motor_current <= m.max_current_a,

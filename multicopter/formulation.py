@@ -38,7 +38,7 @@ from . import physics
 from .assumptions import Assumptions
 from .catalog import Catalog
 from .constraints import DesignLimits, add_limit_rows
-from .design import time_constants_s
+from .design import HoverTable, hover_table, time_constants_s
 from .errors import UserInputError
 from .layout import (
     LAYOUTS,
@@ -160,6 +160,99 @@ class Formulation:
     objective_column: str = ""
     units: dict[str, float] = field(default_factory=dict)
     """Column name → model units per SI unit, for the columns not in SI (see module doc)."""
+    hover: HoverTable | None = None
+    """Every design's hover point (n², throttle), as the build used it."""
+
+    @property
+    def exact_at_designs(self) -> bool:
+        """Whether the approximations of eqs. 42–45 and 60 equal the exact physics at every
+        design (the consistent and compact layouts; not the paper's equally spaced regions)."""
+        return self.spec.layout != "paper"
+
+    def refine(self, x: np.ndarray) -> bool:
+        """Add a tangent where the compact layout's envelopes lack one at a solution's design.
+
+        A capped tangent set (:data:`TANGENT_POINTS_MAX`) may miss the picked design's n²;
+        the envelope then lies below n³ there. Returns whether a row was added (then solve
+        again: the pick is exact once no row is added).
+        """
+        env = self.pwl.get("n3")
+        if not isinstance(env, rules.TangentEnvelope) or self.hover is None:
+            return False
+        p, m, b = self.design_of(x)
+        n2 = min(float(self.hover.n2_rps2[p - 1, m - 1, b - 1]), self.model.bounds(env.x)[1])
+        if env.is_exact_at(n2):
+            return False
+        env.add_point(self.model, n2)
+        return True
+
+    def objective_overestimate(self) -> float:
+        """A proven bound on how far the MILP's objective lies above the exact one at any
+        design, in the objective's model units.
+
+        0 where the approximations are exact at every design. In the paper layout the secants
+        of eqs. 42–45 and 60 lie above the convex n³ and d² (:meth:`milp.rules.PiecewiseLinear.
+        max_secant_error`); at an integer point the objective is a constant times x6 (power,
+        1/flight time) or a sum over arms of constants times each d²_k (the inertias), so the
+        largest constant times the largest secant error bounds the excess.
+        """
+        if self.exact_at_designs:
+            return 0.0
+        obj = self.spec.objective
+        if obj in ("time-constant", "price"):
+            return 0.0
+        if obj in ("flight-time", "power"):
+            return self._n3_excess() * max(self._n3_coefficients(per_capacity=obj == "flight-time"))
+        axis = "roll" if obj == "roll-inertia" else "pitch"
+        errors = [pwl.max_secant_error(lambda s: s / 2.0, self.model.bounds(pwl.x))
+                  for key, pwl in self.pwl.items() if key.startswith(axis)]
+        mf = self.assumptions.frame_mass_per_length_kg_m
+        lf = [float(physics.frame_arm_length_m(p.diameter_m, self.spec.n_actuators))
+              for p in self.catalog.propellers]
+        heaviest = max(p.mass_kg + m.mass_kg + L * mf / 3.0
+                       for p, L in zip(self.catalog.propellers, lf, strict=True)
+                       for m in self.catalog.motors)
+        return 2.0 * KG_CM2_PER_KG_M2 * heaviest * sum(errors)
+
+    def _n3_excess(self) -> float:
+        """The largest excess of eq. 60's secants over n³ where x5 can be [rev³/s³]."""
+        pwl = self.pwl["n3"]
+        return pwl.max_secant_error(lambda s: (s / 1.5) ** 2, self.model.bounds(pwl.x))
+
+    def _n3_coefficients(self, per_capacity: bool) -> list[float]:
+        """x17 / x6 per propeller (C_p ρ D⁵, eq. 61), or x21 / x6 per (propeller, battery)
+        (N_a C_p ρ D⁵ / (V_b C_b), eqs. 61–74)."""
+        rho = self.assumptions.air_density_kg_m3
+        k = [p.cp * rho * p.diameter_m**5 for p in self.catalog.propellers]
+        if not per_capacity:
+            return k
+        na, f = self.spec.n_actuators, self.assumptions.current_voltage_factor
+        return [na * kp / (f * b.voltage_v * b.capacity_ah) for kp in k
+                for b in self.catalog.batteries]
+
+    def approximations_may_exclude(self) -> bool:
+        """Whether an approximated row could exclude a design that meets it exactly.
+
+        Only eq. 71 (x20 ≥ x19 = T_F/60 · x18) runs through the approximated n³: in the paper
+        layout the secant's excess could push a design's required capacity over its battery's.
+        Checked on the exact currents of the catalog's designs widened by the excess; False
+        where the approximations are exact at every design.
+        """
+        if self.exact_at_designs or self.hover is None:
+            return False
+        e6 = self._n3_excess()
+        rho = self.assumptions.air_density_kg_m3
+        na, f = self.spec.n_actuators, self.assumptions.current_voltage_factor
+        kp = np.array([p.cp * rho * p.diameter_m**5 for p in self.catalog.propellers])
+        volts = np.array([f * b.voltage_v for b in self.catalog.batteries])
+        ah = np.array([b.capacity_ah for b in self.catalog.batteries])
+        n3 = self.hover.n2_rps2**1.5
+        hours = self.assumptions.required_flight_time_min / 60.0
+        per_n3 = hours * na * kp[:, None, None] / volts[None, None, :]
+        capacity = ah[None, None, :]
+        meets_exactly = per_n3 * n3 <= capacity
+        may_fail_in_milp = per_n3 * (n3 + e6) > capacity * (1.0 - 1e-12)
+        return bool(np.any(meets_exactly & may_fail_in_milp))
 
     def si(self, name: str, value: float) -> float:
         """A column's value in SI units (s, kg·m² for the scaled columns)."""
@@ -205,13 +298,18 @@ def layout_for(spec: Spec, catalog: Catalog, assumptions: Assumptions) -> Layout
                 f"this catalog has {sizes[0]}, {sizes[1]}, {sizes[2]}: use --layout consistent"
             )
         return paper_layout(spec.n_actuators)
-    make = compact_layout if spec.layout == "compact" else consistent_layout
-    return make(
+    if spec.layout == "compact":  # no region booleans: tangent rows (see _Builder.n_cubed)
+        return compact_layout(Sizes(*sizes, spec.n_actuators, assumptions.pwl_regions_n3,
+                                    assumptions.pwl_regions_arm_distance))
+    # Exact at every design: each design's n² and each propeller's arm distance is a
+    # breakpoint, so the regions are at least as many as the distinct values need.
+    n2 = hover_table(catalog, assumptions, spec.n_actuators, spec.payload_kg).n2_rps2
+    return consistent_layout(
         Sizes(
             *sizes,
             spec.n_actuators,
-            assumptions.pwl_regions_n3,
-            assumptions.pwl_regions_arm_distance,
+            max(assumptions.pwl_regions_n3, len(rules.tangent_points(n2))),
+            max(assumptions.pwl_regions_arm_distance, sizes[0] + 1),
         )
     )
 
@@ -234,6 +332,40 @@ def build(catalog: Catalog, assumptions: Assumptions, spec: Spec) -> Formulation
     """
     with bulk_assembly():
         return _Builder(catalog, assumptions, spec).build()
+
+
+TANGENT_POINTS_MAX = 4096
+"""At most this many tangent rows per approximation in the compact layout; a catalog with more
+distinct values gets a spread subset, and :meth:`Formulation.refine` adds the pick's own."""
+
+
+def capped_tangent_points(values: Any, limit: int = TANGENT_POINTS_MAX) -> np.ndarray:
+    """The distinct values (:func:`milp.rules.tangent_points`), or ``limit`` of them spread
+    evenly over their sorted order when there are more."""
+    keep = rules.tangent_points(values)
+    if len(keep) > limit:
+        keep = keep[np.unique(np.linspace(0, len(keep) - 1, limit).round().astype(int))]
+    return keep
+
+
+def _cube_of_root(v: Any) -> Any:
+    return v**1.5
+
+
+def _cube_of_root_slope(v: Any) -> Any:
+    return 1.5 * v**0.5
+
+
+def _square_of_cube_root(y: Any) -> Any:
+    return y ** (2.0 / 3.0)
+
+
+def _square(v: Any) -> Any:
+    return v * v
+
+
+def _square_slope(v: Any) -> Any:
+    return 2.0 * v
 
 
 def _interval(values: Any) -> tuple[float, float]:
@@ -259,6 +391,8 @@ class _Builder:
         self.pwl: dict[str, Any] = {}
         self.n_delta = self.layout.n_delta  # x_k is column n_delta + k − 1
         self._taus_ms: list[list[list[float]]] | None = None
+        self.hover: HoverTable = hover_table(catalog, assumptions, spec.n_actuators,
+                                             spec.payload_kg)
         self._blocks: dict[str, list[Var]] = {}
         self._handles: list[Var] = []  # filled by _add_columns
 
@@ -398,6 +532,7 @@ class _Builder:
             self.pwl,
             objective_column=f"x{col}",
             units=self._units(),
+            hover=self.hover,
         )
 
     def _units(self) -> dict[str, float]:
@@ -581,15 +716,40 @@ class _Builder:
         return zs, taus
 
     def n_cubed(self) -> None:
+        """Eq. 60, n³ = (n²)^1.5, written per layout.
+
+        ``paper``: the paper's approximation, regions equally spaced in n³ (Fig. 3).
+        ``consistent``: the same rules, with the tangents of (n²)^1.5 at the designs' n² in
+        place of the secants (:func:`milp.rules.tangent_breakpoints`): exact at every design,
+        each design inside one region, below n³ elsewhere (a relaxation).
+        ``compact``: no region booleans: x6 is bounded below by the tangents of (n²)^1.5 at the
+        designs' n² (:func:`milp.rules.tangent_envelope`), exact at every tangent point and a
+        relaxation elsewhere; :meth:`Formulation.refine` adds a tangent at a pick that lacks one.
+        """
         x5, x6 = self.x(5), self.x(6)
         n2_max = self.model.bounds(x5)[1]
-        n = self.layout.region_counts["n3"]
         self.bound(x6, 0, n2_max**1.5)
+        design_n2 = np.minimum(self.hover.n2_rps2, n2_max)  # an ulp over x5's bound at most
+        if self.spec.layout == "compact":
+            self.pwl["n3"] = rules.tangent_envelope(
+                self.model, x5, x6, _cube_of_root, _cube_of_root_slope,
+                capped_tangent_points(design_n2), name="eq60",
+                provenance="eq. 60 (compact layout): n³ at least the tangents of (n²)^1.5 at "
+                "the catalog's designs' n² (exact there; no design excluded)",
+            )
+            return
+        n = self.layout.region_counts["n3"]
+        xs = ys = None
+        if self.spec.layout == "consistent":
+            xs, ys = rules.tangent_breakpoints(rules.tangent_points(design_n2), n2_max, n,
+                                               _cube_of_root, _cube_of_root_slope)
         self.pwl["n3"] = rules.piecewise_linear(
-            self.model, x5, x6, lambda v: v**1.5, n2_max, n, name="eq60",
-            provenance="eq. 60: n³ = (n²)^1.5",
+            self.model, x5, x6, _cube_of_root, n2_max, n, name="eq60",
+            provenance="eq. 60: n³ = (n²)^1.5"
+            + (" (regions: the tangents at the catalog's designs' n², exact at each)"
+               if xs is not None else ""),
             deltas=self.block("n3_regions"), zs=self.block("n3_z"),
-            g_inverse=lambda y: y ** (2.0 / 3.0),
+            g_inverse=_square_of_cube_root, breakpoints=xs, breakpoint_values=ys,
             # The power (eq. 61) and through it the current and the flight time are linear in
             # n³: their LP bounds need x6 on the curve, not below it.
             secant_cuts=self.spec.objective in ("flight-time", "power"),
@@ -667,8 +827,8 @@ class _Builder:
         for axis, eqs in (("roll", (42, 46, 48, 52, 54)), ("pitch", (44, 49, 51, 55, 57))):
             dist = self.block(f"{axis}_dist")
             dist2 = self.block(f"{axis}_dist2")
-            deltas = self.block(f"{axis}_regions")
-            zs = self.block(f"{axis}_z")
+            deltas = self.block(f"{axis}_regions") if not compact else []
+            zs = self.block(f"{axis}_z") if not compact else []
             n = self.layout.region_counts[axis]
             if compact:
                 u_all = self.block(f"{axis}_prop_dist2")
@@ -695,14 +855,8 @@ class _Builder:
                     for v in deltas[k * n:(k + 1) * n] + zs[k * n:(k + 1) * n]:
                         self.model.set_bounds(v, 0, 0)
                 else:
-                    self.pwl[f"{axis}{k + 1}"] = rules.piecewise_linear(
-                        self.model, dk, d2k, lambda v: v * v, dmax, n,
-                        name=f"eq{eqs[0]}[{axis}{k + 1}]",
-                        provenance=f"eqs. {eqs[0]}–{eqs[0] + 1}: distance² of arm {k + 1} "
-                        f"({axis})",
-                        deltas=deltas[k * n:(k + 1) * n], zs=zs[k * n:(k + 1) * n],
-                        g_inverse=np.sqrt,
-                    )
+                    self.pwl[f"{axis}{k + 1}"] = self._arm_distance_squared(
+                        axis, k, eqs[0], dk, d2k, dmax, c, deltas, zs, n)
                 # actuator inertia of arm k, eqs. 46–47 / 49–50
                 lo_d2, hi_d2 = self.model.bounds(d2k)
                 if paper:
@@ -783,6 +937,29 @@ class _Builder:
                     f"eq. {eqn}: total {axis} inertia")
             self.bound(self.x(k), 0, self.model.bounds(act_sum[axis])[1]
                        + self.model.bounds(frame_sum[axis])[1])
+
+    def _arm_distance_squared(self, axis: str, k: int, eq: int, dk: Var, d2k: Var, dmax: float,
+                              c: float, deltas: list[Var], zs: list[Var], n: int) -> Any:
+        """Eqs. 42–45 for arm k: its distance² from its distance, per layout (as :meth:`n_cubed`:
+        the paper's regions, breakpoints at every propeller's distance, or tangents there)."""
+        name = f"eq{eq}[{axis}{k + 1}]"
+        provenance = f"eqs. {eq}–{eq + 1}: distance² of arm {k + 1} ({axis})"
+        design_d = np.minimum(c * np.asarray(self.arm_lengths), dmax)
+        if self.spec.layout == "compact":
+            return rules.tangent_envelope(
+                self.model, dk, d2k, _square, _square_slope, capped_tangent_points(design_d),
+                name=name, provenance=provenance + " (compact layout): at least the tangents "
+                "of d² at each propeller's distance (exact there)")
+        xs = ys = None
+        if self.spec.layout == "consistent":
+            xs, ys = rules.tangent_breakpoints(rules.tangent_points(design_d), dmax, n, _square,
+                                               _square_slope)
+            provenance += " (regions: the tangents at each propeller's distance, exact at each)"
+        return rules.piecewise_linear(
+            self.model, dk, d2k, _square, dmax, n, name=name, provenance=provenance,
+            deltas=deltas[k * n:(k + 1) * n], zs=zs[k * n:(k + 1) * n], g_inverse=np.sqrt,
+            breakpoints=xs, breakpoint_values=ys,
+        )
 
     def _arm_inertia_shares(
         self, axis: str, k: int, d2k: Var, hi_d2: float, eqs: tuple[int, ...],

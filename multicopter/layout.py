@@ -12,7 +12,10 @@ Three layouts:
     fixed to 0 and listed by :meth:`Layout.unused_columns`.
 
 ``consistent``
-    Every block sized by the equations that use it; nothing unused.
+    Every block sized by the equations that use it; nothing unused. The
+    approximations of eqs. 42–45 and 60 put a breakpoint at every value the
+    catalog's designs take, so they are exact at every design (the region
+    count grows past the assumed one when a catalog has more values).
 
 ``compact``
     Our reformulation, not the paper's: as ``consistent``, but the blocks whose
@@ -20,7 +23,9 @@ Three layouts:
     own keys. The time constants take one column per (propeller, motor) pair
     instead of one per triple (eqs. 32–40), and the actuator and frame
     inertias one column per propeller and per motor for each arm and axis
-    instead of one per (propeller, motor) pair (eqs. 46–57). The model then
+    instead of one per (propeller, motor) pair (eqs. 46–57). n³ (eq. 60) and
+    the arm distances² (eqs. 42–45) have no region booleans: tangent rows at
+    the catalog's values bound them, exactly at every design. The model then
     grows with P·M instead of P·M·B; it has the same optimum (see each
     block's description and ``reference/ERRATA.md``, "Compact layout").
 
@@ -407,8 +412,14 @@ def compact_layout(sizes: Sizes) -> Layout:
         "act_pitch_inertia": [],
         "frame_roll_inertia": [],
         "frame_pitch_inertia": [],
+        # n³ and the distances² are bounded by tangent rows at the catalog's values (exact at
+        # every design, no region booleans): the approximations' blocks are not laid out.
+        **{key: [] for key in ("n3_regions", "roll_regions", "pitch_regions", "roll_z",
+                               "pitch_z", "n3_z")},
     }
-    return _sized_by_equations("compact", sizes, replacements)
+    layout = _sized_by_equations("compact", sizes, replacements)
+    layout.region_counts = {"n3": 0, "roll": 0, "pitch": 0}
+    return layout
 
 
 def load_table4() -> dict[int, dict[str, int]]:

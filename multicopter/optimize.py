@@ -14,6 +14,16 @@ The MILP solvers' points are polished (:mod:`milp.polish`: integers fixed at the
 rounded values, LP re-solved), so that the objective is that of the integer
 assignment, free of the integrality tolerance's slack through the big-M rows.
 
+Certificates: every answer carries a :class:`Certificate`: the pick's objective under the exact
+physics, a proven lower bound on the exact optimum over every design, and their relative gap.
+In the consistent and compact layouts the approximations are exact at every design (breakpoints
+or tangents at the catalog's values), so the MILP's own bound is a bound of the exact problem; in
+the paper layout the secants' proven excess (:meth:`Formulation.objective_overestimate`) is
+taken off it. Enumeration is exhaustive: its gap is 0.
+
+Which design is reported among ties: the smallest (propeller, motor, battery), whatever the
+solver or its LP backend found first (:func:`reported_among_ties`); the others are listed.
+
 Ties: our branch-and-bound keeps a solution pool (:data:`POOL_REL_TOL`) and
 every other triple in it whose polished objective is within
 :data:`MILP_TIE_TOLERANCE` (relative) of the optimum ties: one tree. The oracle
@@ -28,7 +38,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from milp import SolveResult
@@ -37,6 +47,7 @@ from milp.polish import polish
 from .assumptions import Assumptions
 from .catalog import Catalog
 from .design import (
+    TIE_RELATIVE_TOLERANCE,
     DesignPoint,
     best,
     enumerate_designs,
@@ -47,6 +58,67 @@ from .errors import UserInputError
 from .formulation import OBJECTIVE_UNITS, Formulation, Spec, build
 
 SOLVERS = ("bnb", "oracle", "enumerate")
+CERTIFIED_GAP = 1e-6
+"""A certificate whose relative gap is at most this says "certified optimal"."""
+BOUND_SAFETY = 1e-9
+"""Relative margin taken off a MILP's bound for its solver's tolerances (a bound reached
+through rows that hold to 1e-9 is exact only to about that)."""
+
+
+@dataclass(frozen=True)
+class Certificate:
+    """How close a reported design is, provably, to the exact optimum.
+
+    Attributes
+    ----------
+    exact_objective : float
+        The pick's objective under the exact physics (:func:`multicopter.design.evaluate`),
+        in the units of ``--solver enumerate``'s ``objective`` (1/h, ms, W, USD, kg·cm²).
+    bound : float
+        A proven lower bound on the exact optimum over every design that meets the
+        constraints exactly (every objective is minimised), same units.
+    gap : float
+        (exact_objective − bound) / |exact_objective|.
+    certified : bool
+        gap <= :data:`CERTIFIED_GAP`.
+    how : str
+        Where the bound comes from, in words.
+    """
+
+    exact_objective: float
+    bound: float
+    gap: float
+    certified: bool
+    how: str
+
+    @classmethod
+    def of(cls, exact_objective: float, bound: float, how: str) -> Certificate:
+        """The certificate of a pick's exact objective and a proven bound."""
+        scale = abs(exact_objective) if exact_objective != 0 else 1.0
+        gap = (exact_objective - bound) / scale if math.isfinite(bound) else math.inf
+        gap = max(gap, 0.0)
+        return cls(float(exact_objective), float(bound), float(gap), gap <= CERTIFIED_GAP, how)
+
+    def to_json(self) -> dict[str, Any]:
+        """``{"exact_objective", "bound", "gap", "certified", "how"}`` (null for infinities)."""
+        def num(v: float) -> float | None:
+            return float(v) if math.isfinite(v) else None
+
+        return {"exact_objective": num(self.exact_objective), "bound": num(self.bound),
+                "gap": num(self.gap), "certified": bool(self.certified), "how": self.how}
+
+    def describe(self) -> str:
+        """One line for a person."""
+        if self.certified:
+            return "certified optimal under the exact physics"
+        if not math.isfinite(self.gap):
+            return f"no proven bound on the exact optimum ({self.how})"
+        return f"the exact optimum may be up to {100.0 * self.gap:.3g} % better ({self.how})"
+
+
+def reported_among_ties(designs: list[tuple[int, int, int]]) -> tuple[int, int, int]:
+    """The design reported among exact ties: the smallest (propeller, motor, battery)."""
+    return min(designs)
 MILP_TIE_TOLERANCE = 1e-6
 """Relative difference below which two MILP optima tie (see the module docstring)."""
 POOL_REL_TOL = 1e-4
@@ -94,6 +166,25 @@ class DesignResult:
     seconds: float = 0.0
     milp_values: dict[str, float] = field(default_factory=dict)
     results: list[SolveResult] = field(default_factory=list, repr=False)
+    certificate: Certificate | None = None
+    refinements: int = 0
+    message: str = ""
+
+    @property
+    def total_power_w(self) -> float | None:
+        """N_a × x17: the power of all propellers at hover [W] (what power means across N_a)."""
+        if self.point is None:
+            return None
+        return self.spec.n_actuators * self.point.power_per_propeller_w
+
+    @property
+    def comparison_value(self) -> float:
+        """What compares designs across N_a: the objective, except total power for power."""
+        if self.spec.objective == "power" and self.point is not None:
+            return float(self.total_power_w)
+        if self.certificate is not None:
+            return self.certificate.exact_objective
+        return self.objective
 
     def to_json(self) -> dict[str, Any]:
         """The keys of ``multicopter optimize --json`` for one design."""
@@ -122,6 +213,13 @@ class DesignResult:
             "seconds": float(self.seconds),
             "ties": [list(t) for t in self.ties],
             "milp": {k: num(v) for k, v in self.milp_values.items()},
+            "certificate": self.certificate.to_json() if self.certificate else None,
+            "total_power_w": num(self.total_power_w) if p else None,
+            "hover_throttle": num(p.hover_throttle) if p else None,
+            "hover_current_a": num(p.motor_current_a) if p else None,
+            "flyable": bool(p.flyable) if p else None,
+            "refinements": int(self.refinements),
+            "message": self.message,
         }
 
 
@@ -177,31 +275,80 @@ def solve_design(
         options = {"pool_rel_tol": POOL_REL_TOL, **options}
     res = _solve_model(form, solver, options)
     results = [res]
+    refinements = 0
+    while res.status == "optimal" and res.x is not None and form.refine(res.x):
+        # A tangent was missing at the pick (a capped tangent set): solve again with it.
+        res = _solve_model(form, solver, options)
+        results.append(res)
+        refinements += 1
     if res.status != "optimal" or res.x is None:
         return DesignResult(spec, solver, res.status, None, res.objective, None,
-                            nodes=res.nodes, seconds=time.perf_counter() - start,
-                            results=results)
-    design = form.design_of(res.x)
+                            nodes=sum(r.nodes for r in results),
+                            seconds=time.perf_counter() - start, results=results,
+                            refinements=refinements)
+    found = form.design_of(res.x)
     values = {f"x{k}": form.si(f"x{k}", form.value(res.x, f"x{k}")) for k in range(1, 22)}
-    ties: list[tuple[int, int, int]] = []
+    candidates: list[tuple[int, int, int]] = [found]
     if find_ties and "pool" in res.stats:
-        ties = _ties_from_pool(form, res, design)
+        candidates += _ties_from_pool(form, res, found)
     elif find_ties:
-        found = design
+        tied = found
         while True:
-            form.exclude(found, label=f"nogood{len(ties) + 1}")
+            form.exclude(tied, label=f"nogood{len(candidates)}")
             again = _solve_model(form, solver, options)
             results.append(again)
             if again.status != "optimal" or not _same(again.objective, res.objective):
                 break
-            found = form.design_of(again.x)
-            ties.append(found)
-    point = evaluate(catalog, assumptions, *design, spec.n_actuators, spec.payload_kg)
+            tied = form.design_of(again.x)
+            candidates.append(tied)
+    points = {d: evaluate(catalog, assumptions, *d, spec.n_actuators, spec.payload_kg)
+              for d in candidates}
+    # Among the MILP's tied optima, the exact physics decides; exact ties are reported once.
+    unit = OBJECTIVE_UNITS[spec.objective][0]
+    exact = {d: objective(spec.objective).value(pt) * unit for d, pt in points.items()}
+    best_value = min(exact.values())
+    tied = [d for d, v in exact.items() if _exact_tie(v, best_value)]
+    design = reported_among_ties(tied)
+    certificate = _certificate(form, res, exact[design], catalog, assumptions, spec, solver,
+                               options)
     return DesignResult(
-        spec, solver, res.status, design, res.objective, point, ties,
+        spec, solver, res.status, design, res.objective, points[design],
+        sorted(d for d in tied if d != design),
         nodes=sum(r.nodes for r in results), seconds=time.perf_counter() - start,
-        milp_values=values, results=results,
+        milp_values=values, results=results, certificate=certificate,
+        refinements=refinements,
     )
+
+
+def _exact_tie(value: float, best_value: float) -> bool:
+    return math.isclose(value, best_value, rel_tol=TIE_RELATIVE_TOLERANCE, abs_tol=0.0)
+
+
+def _certificate(form: Formulation, res: SolveResult, exact_objective: float, catalog: Catalog,
+                 assumptions: Assumptions, spec: Spec, solver: str,
+                 options: dict[str, Any]) -> Certificate:
+    """The bound on the exact optimum behind a MILP's answer (see the module docstring)."""
+    milp_bound = min(res.bound, res.objective) if math.isfinite(res.bound) else res.objective
+    milp_bound -= BOUND_SAFETY * max(1.0, abs(milp_bound))
+    if form.exact_at_designs:
+        return Certificate.of(exact_objective, milp_bound,
+                              f"the MILP's bound; the {spec.layout} layout is exact at every "
+                              "design")
+    if not form.approximations_may_exclude():
+        excess = form.objective_overestimate()
+        return Certificate.of(exact_objective, milp_bound - excess,
+                              f"the MILP's bound less the approximations' proven excess "
+                              f"{excess:.3g}")
+    # Eq. 71 could exclude a design that meets it exactly: the paper's model cannot bound the
+    # exact problem, the compact layout (exact at every design) can.
+    check = solve_design(catalog, assumptions, replace(spec, layout="compact"), solver,
+                         find_ties=False, **options)
+    bound = check.certificate.bound if check.certificate else -math.inf
+    if check.status == "infeasible":
+        bound = math.inf
+    return Certificate.of(exact_objective, bound,
+                          "the compact layout's bound (eq. 71 may exclude designs in the "
+                          "paper's approximation)")
 
 
 def _ties_from_pool(form: Formulation, res: SolveResult, design: tuple[int, int, int]
@@ -232,14 +379,17 @@ def _enumerate(catalog: Catalog, assumptions: Assumptions, spec: Spec) -> Design
         optimum, ties = best_within_limits(catalog, assumptions, spec)
     else:
         designs = enumerate_designs(catalog, assumptions, spec.n_actuators, spec.payload_kg)
-        optimum, ties = best(designs, spec.objective)
+        feasible = [d for d in designs if d.feasible]
+        optimum, ties = best(feasible, spec.objective) if feasible else (None, [])
     seconds = time.perf_counter() - start
     if optimum is None:
         return DesignResult(spec, "enumerate", "infeasible", None, math.nan, None,
                             seconds=seconds)
+    value = objective(spec.objective).value(optimum) * OBJECTIVE_UNITS[spec.objective][0]
+    # Enumeration order is (propeller, motor, battery): the optimum is the smallest of its ties.
     return DesignResult(
-        spec, "enumerate", "optimal", optimum.components,
-        objective(spec.objective).value(optimum) * OBJECTIVE_UNITS[spec.objective][0],
+        spec, "enumerate", "optimal", optimum.components, value,
         optimum, [t.components for t in ties if t.components != optimum.components],
         seconds=seconds,
+        certificate=Certificate.of(value, value, "exhaustive enumeration of every design"),
     )

@@ -115,6 +115,16 @@ def motor_current_a(
     return (np.asarray(v_supply) - np.asarray(ke_v_s_per_rad) * omega_rad_s) / resistance_ohm
 
 
+def holding_voltage_v(
+    kt_nm_per_a: ArrayLike, resistance_ohm: ArrayLike, omega_rad_s: ArrayLike,
+    load_torque_nm: ArrayLike,
+) -> Number:
+    """The supply voltage that holds ω against a load torque, eqs. 4–6 at dω/dt = 0:
+    V = K_e ω + R_a T / K_t [V] (K_e = K_t)."""
+    kt = np.asarray(kt_nm_per_a)
+    return kt * omega_rad_s + np.asarray(resistance_ohm) * np.asarray(load_torque_nm) / kt
+
+
 def motor_torque_nm(kt_nm_per_a: ArrayLike, current_a: ArrayLike) -> Number:
     """Motor torque, eq. 6: τ_m = K_t i_m [N·m]."""
     return np.asarray(kt_nm_per_a) * current_a

@@ -104,6 +104,8 @@ class DesignComparison:
                 "time_constant_ms": p.time_constant_ms,
                 "price_usd": p.price_usd,
                 "price_paper_usd": p.price_paper_usd,
+                "hover_throttle": p.hover_throttle,
+                "flyable": p.flyable,
             },
             "marks": {c: self.pick_mark(c) for c in ("propeller", "motor", "battery")},
         }
@@ -118,6 +120,9 @@ def _values(p: DesignPoint) -> dict[str, Any]:
         "time_constant_ms": p.time_constant_ms,
         "price_usd": p.price_usd,
         "price_paper_usd": p.price_paper_usd,
+        "hover_throttle": p.hover_throttle,
+        "hover_current_a": p.motor_current_a,
+        "flyable": p.flyable,
     }
 
 
@@ -185,6 +190,13 @@ def _cell(ours: float, printed: float, case: str, column: str) -> str:
     return f"{printed:.{dec}f} | {ours:.{dec + 1}f} ({ours - printed:+.{dec + 1}f}) {ok}"
 
 
+def _certificate_cell(c: DesignComparison) -> str:
+    cert = c.optimum.certificate
+    if cert is None:
+        return "-"
+    return f"{cert.gap:.1e} " + ("certified" if cert.certified else "not certified")
+
+
 def format_design_tables(comparisons: list[DesignComparison]) -> str:
     """Tables 8, 9, 10 as the paper lays them out: each cell ``paper | ours (diff)``."""
     blocks = []
@@ -214,6 +226,11 @@ def format_design_tables(comparisons: list[DesignComparison]) -> str:
         body.append(["Price, eq. 18 (USD)", *[f"{c.shown.price_usd:.2f}" for c in rows]])
         body.append(["MILP status, nodes, s", *[
             f"{c.optimum.status}, {c.optimum.nodes}, {c.optimum.seconds:.2f}" for c in rows]])
+        body.append(["certificate: gap to the exact optimum", *[
+            _certificate_cell(c) for c in rows]])
+        body.append(["hover throttle (%), ours | the paper's pick", *[
+            f"{100 * c.shown.hover_throttle:.0f} | {100 * c.at_paper_pick.hover_throttle:.0f}"
+            + ("" if c.shown.flyable else " (ours cannot hover: C5)") for c in rows]])
         at_pick = [
             ["at the paper's pick: time constant (ms)", *[
                 _cell(c.at_paper_pick.time_constant_ms, c.paper["time_constant_ms"], case,

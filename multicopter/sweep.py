@@ -34,11 +34,19 @@ from typing import Any
 
 from .assumptions import Assumptions
 from .catalog import Catalog
-from .constraints import admissible_designs, best_within_limits
+from .constraints import admissible_designs
 from .design import TIE_RELATIVE_TOLERANCE, DesignPoint, evaluate, objective
 from .errors import UserInputError
-from .formulation import OBJECTIVES, Formulation, Spec, build
-from .optimize import SOLVERS, DesignResult, _solve_model, solve_design
+from .formulation import OBJECTIVE_UNITS, OBJECTIVES, Formulation, Spec, build
+from .optimize import (
+    BOUND_SAFETY,
+    SOLVERS,
+    Certificate,
+    DesignResult,
+    _solve_model,
+    reported_among_ties,
+    solve_design,
+)
 
 MAX_GRID_POINTS = 1000
 
@@ -111,7 +119,8 @@ def parse_grid(text: str, flag: str = "--payload") -> list[float]:
 
 def solve(catalog: Catalog, assumptions: Assumptions, spec: Spec, solver: str,
           **options: Any) -> DesignResult:
-    """One design problem, without a tie search; ``enumerate`` honours ``spec.limits``.
+    """One design problem with its ties and certificate (:func:`multicopter.optimize.
+    solve_design`; ``enumerate`` honours ``spec.limits``).
 
     Parameters
     ----------
@@ -122,18 +131,7 @@ def solve(catalog: Catalog, assumptions: Assumptions, spec: Spec, solver: str,
     **options
         For the branch-and-bound (``time_limit``, ...).
     """
-    if solver not in SOLVERS:
-        raise UserInputError(f"--solver {solver!r}: choose one of {', '.join(SOLVERS)}")
-    if solver != "enumerate":
-        return solve_design(catalog, assumptions, spec, solver, find_ties=False, **options)
-    start = time.perf_counter()
-    optimum, ties = best_within_limits(catalog, assumptions, spec)
-    seconds = time.perf_counter() - start
-    if optimum is None:
-        return DesignResult(spec, solver, "infeasible", None, math.nan, None, seconds=seconds)
-    return DesignResult(spec, solver, "optimal", optimum.components,
-                        objective(spec.objective).value(optimum), optimum,
-                        [t.components for t in ties], seconds=seconds)
+    return solve_design(catalog, assumptions, spec, solver, **options)
 
 
 _TABLE_OBJECTIVES = ("flight-time", "time-constant", "price")
@@ -156,7 +154,8 @@ class Sweep:
         """The columns of :meth:`table`."""
         extra = [] if self.objective in _TABLE_OBJECTIVES else [DISPLAY[self.objective].label]
         return ["payload [kg]", "N_a", "propeller", "motor", "battery", "flight time [min]",
-                "time constant [ms]", "price [USD]", *extra, "status"]
+                "time constant [ms]", "price [USD]", *extra, "hover throttle [%]", "ties",
+                "gap", "status"]
 
     def table(self) -> list[list[Any]]:
         """Rows: payload, N_a, propeller, motor, battery, flight time, time constant, price,
@@ -172,6 +171,9 @@ class Sweep:
                 *(s.of(p) if p else None for s in (DISPLAY["flight-time"],
                                                    DISPLAY["time-constant"],
                                                    DISPLAY["price"], *show)),
+                100.0 * p.hover_throttle if p else None,
+                len(r.ties),
+                r.certificate.gap if r.certificate else None,
                 r.status,
             ])
         return rows
@@ -303,6 +305,9 @@ class ParetoPoint:
     point: DesignPoint
     milp_objectives: tuple[float, float]
     """(f₁, f₂) at the MILP's solution (x₂₁ through the piecewise-linear n³)."""
+    certificate: Certificate | None = None
+    """f₁ of the design under the exact physics against a proven bound on the least f₁ among
+    the designs whose f₂ is within the point's ε (the ε-constraint step that found it)."""
 
 
 @dataclass
@@ -329,6 +334,14 @@ class ParetoFront:
         """MILP points that are not on the exact front (dominated in exact terms)."""
         on_front = {d.components for g in self.exact for d in g}
         return [p for p in self.points if p.design not in on_front]
+
+    def ties_of(self, point: ParetoPoint) -> list[list[int]]:
+        """The other designs of the exact front group a point belongs to (its exact ties)."""
+        for group in self.exact:
+            members = [d.components for d in group]
+            if point.design in members:
+                return [list(c) for c in members if c != point.design]
+        return []
 
     @property
     def agrees(self) -> bool:
@@ -360,7 +373,11 @@ class ParetoFront:
         return {
             "actuators": self.n_actuators,
             "payload_kg": self.payload_kg,
-            "points": [{**design(p.point), "milp_objectives": list(p.milp_objectives)}
+            "points": [{**design(p.point), "milp_objectives": list(p.milp_objectives),
+                        "ties": self.ties_of(p),
+                        "certificate": p.certificate.to_json() if p.certificate else None,
+                        "hover_throttle": p.point.hover_throttle,
+                        "flyable": p.point.flyable}
                        for p in self.points],
             "exact": [[design(d) for d in g] for g in self.exact],
             "agrees": self.agrees,
@@ -449,8 +466,12 @@ def pareto_front(catalog: Catalog, assumptions: Assumptions, objectives: Sequenc
     admissible = admissible_designs(catalog, assumptions, n_actuators, payload_kg, limits)
     exact = exact_front(admissible, objectives)
     if solver == "enumerate":
+        unit = OBJECTIVE_UNITS[objectives[0]][0]
         points = [ParetoPoint(g[0].components, g[0],
-                              tuple(objective(o).value(g[0]) for o in objectives))
+                              tuple(objective(o).value(g[0]) for o in objectives),
+                              Certificate.of(objective(objectives[0]).value(g[0]) * unit,
+                                             objective(objectives[0]).value(g[0]) * unit,
+                                             "exhaustive enumeration"))
                   for g in exact]
         return ParetoFront(objectives, n_actuators, payload_kg, points, exact, admissible,
                            0, time.perf_counter() - start)
@@ -489,11 +510,36 @@ def pareto_front(catalog: Catalog, assumptions: Assumptions, objectives: Sequenc
         point = by_design.get(design)
         if point is None:  # the MILP admits a design the exact evaluator does not
             point = evaluate(catalog, assumptions, *design, n_actuators, payload_kg)
-        points.append(ParetoPoint(design, point, (v1, v2)))
-        form.exclude(design, label=f"pareto_nogood{len(points)}")
+        form.exclude(design, label=f"pareto_nogood{len(points) + 1}")
+        # Among exact ties the smallest (propeller, motor, battery) is reported, as in optimize.
+        group = next((g for g in exact if design in {d.components for d in g}), None)
+        if group is not None:
+            design = reported_among_ties([d.components for d in group])
+            point = by_design[design]
+        points.append(ParetoPoint(design, point, (v1, v2),
+                                  _front_certificate(form, first, point, objectives)))
         em.set_eps(v2 - EPS_RELATIVE_STEP * max(1.0, abs(v2)))
     return ParetoFront(objectives, n_actuators, payload_kg, points, exact, admissible, solves,
                        time.perf_counter() - start)
+
+
+def _front_certificate(form: Formulation, first: Any, point: DesignPoint,
+                       objectives: tuple[str, str]) -> Certificate:
+    """The certificate of one front point: its exact f₁ against the bound of the step that
+    minimised f₁ under the ε-row (see :class:`ParetoPoint`)."""
+    exact_f1 = objective(objectives[0]).value(point) * OBJECTIVE_UNITS[objectives[0]][0]
+    bound = min(first.bound, first.objective) if math.isfinite(first.bound) else first.objective
+    bound -= BOUND_SAFETY * max(1.0, abs(bound))
+    if form.exact_at_designs:
+        return Certificate.of(exact_f1, bound, "the ε-constraint MILP's bound on "
+                              f"{objectives[0]}; the {form.spec.layout} layout is exact at every "
+                              "design")
+    if objectives[1] in ("time-constant", "price") and not form.approximations_may_exclude():
+        excess = form.objective_overestimate()
+        return Certificate.of(exact_f1, bound - excess, "the ε-constraint MILP's bound less "
+                              f"the approximations' proven excess {excess:.3g}")
+    return Certificate.of(exact_f1, -math.inf, "the paper layout's ε-row runs through its "
+                          "approximation, which may exclude designs: use --layout consistent")
 
 
 def plot_pareto(fronts: Sequence[ParetoFront], path: str | Path) -> Path:

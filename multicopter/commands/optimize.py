@@ -12,14 +12,13 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import sys
 
 from tabulate import tabulate
 
 from ..assumptions import load_assumptions
 from ..catalog import load_catalog
 from ..errors import UserInputError
-from ..formulation import OBJECTIVES, TEST_CASES, Spec
+from ..formulation import OBJECTIVE_UNITS, OBJECTIVES, TEST_CASES, Spec
 from ..layout import LAYOUTS
 from ..optimize import SOLVERS, DesignResult, solve_design
 
@@ -113,9 +112,9 @@ def run(args: argparse.Namespace) -> int:
         spec = make_spec(args, na, layout)
         res = solve_design(catalog, assumptions, spec, args.solver,
                            find_ties=not args.no_ties, **options)
+        if res.status == "infeasible":
+            res.message = _diagnosis(catalog, assumptions, spec)
         results.append(res)
-        if not args.json and res.status == "infeasible":
-            print(_diagnosis(catalog, assumptions, spec), file=sys.stderr)
     best = _best(results)
     if args.json:
         print(json.dumps({
@@ -133,16 +132,20 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _best(results: list[DesignResult]) -> DesignResult | None:
-    solved = [r for r in results if r.design is not None and math.isfinite(r.objective)]
-    return min(solved, key=lambda r: r.objective, default=None)
+    """The best design over all N_a: the lowest exact objective (for power, the lowest total
+    power N_a × x17: the paper's x17 is per propeller, see reference/ERRATA.md)."""
+    solved = [r for r in results if r.design is not None and math.isfinite(r.comparison_value)]
+    return min(solved, key=lambda r: r.comparison_value, default=None)
 
 
 def _diagnosis(catalog, assumptions, spec) -> str:
-    try:
-        from ..diagnose import diagnose
-        from ..formulation import build
-    except ImportError:
-        return f"N_a = {spec.n_actuators}: infeasible (no diagnosis available)"
+    from ..constraints import hover_diagnosis
+    from ..diagnose import diagnose
+    from ..formulation import build
+
+    hover = hover_diagnosis(catalog, assumptions, spec)
+    if hover is not None:
+        return f"N_a = {spec.n_actuators}: infeasible: {hover}"
     return f"N_a = {spec.n_actuators}: " + diagnose(build(catalog, assumptions, spec)).message
 
 
@@ -157,20 +160,31 @@ def format_results(results: list[DesignResult], best: DesignResult | None) -> st
             f"{p.flight_time_min:.2f}" if p else "-",
             f"{p.time_constant_ms:.1f}" if p else "-",
             f"{p.price_usd:.2f}" if p else "-",
+            f"{100 * p.hover_throttle:.0f}" if p else "-",
             f"{r.objective:.6g}" if math.isfinite(r.objective) else "-",
-            ", ".join(str(list(t)) for t in r.ties) or "-",
+            (f"{r.certificate.exact_objective:.6g}" if r.certificate else "-"),
+            (f"{r.certificate.gap:.1e}" if r.certificate else "-"),
+            f"{len(r.ties)}: " + ", ".join(str(list(t)) for t in r.ties) if r.ties else "-",
             r.nodes, f"{r.seconds:.2f}",
         ])
     spec = results[0].spec if results else None
+    unit = OBJECTIVE_UNITS[spec.objective][1] if spec else ""
     head = ["N_a", "status", "propeller", "motor", "battery", "flight time (min)",
-            "time constant (ms)", "price eq. 18 (USD)", "objective", "ties", "nodes", "s"]
+            "time constant (ms)", "price eq. 18 (USD)", "hover throttle (%)",
+            f"MILP objective ({unit})", f"exact objective ({unit})", "gap", "ties", "nodes", "s"]
     title = ""
     if spec:
         title = (f"objective {spec.objective} ({OBJECTIVES[spec.objective][2]}), payload "
                  f"{spec.payload_kg:g} kg, {spec.layout} layout, {results[0].solver}\n")
     out = title + tabulate(rows, headers=head, tablefmt="simple")
+    notes = [f"N_a = {r.spec.n_actuators}: {r.certificate.describe()}" for r in results
+             if r.certificate is not None]
+    notes += [r.message for r in results if r.message]
+    if notes:
+        out += "\n\n" + "\n".join(notes)
     if best is not None:
+        what = (f"lowest total power {best.total_power_w:.6g} W" if best.spec.objective == "power"
+                else f"lowest exact objective {best.comparison_value:.6g} {unit}")
         out += (f"\n\nbest: N_a = {best.spec.n_actuators}, propeller {best.design[0]}, motor "
-                f"{best.design[1]}, battery {best.design[2]} (lowest objective "
-                f"{best.objective:.6g})")
+                f"{best.design[1]}, battery {best.design[2]} ({what})")
     return out

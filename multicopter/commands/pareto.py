@@ -77,9 +77,11 @@ def run(args: argparse.Namespace) -> int:
         print(f"N_a {f.n_actuators}, payload {f.payload_kg:g} kg: {len(f.points)} non-dominated "
               f"designs ({f.solves} MILP solves, {f.seconds:.1f} s; "
               f"{len(f.admissible)} admissible designs enumerated)")
-        rows = [[*p.design, s1.of(p.point), s2.of(p.point)] for p in f.points]
-        print(tabulate(rows, headers=["propeller", "motor", "battery", s1.label, s2.label],
-                       floatfmt=".6g"))
+        rows = [[*p.design, s1.of(p.point), s2.of(p.point), len(f.ties_of(p)),
+                 p.certificate.gap if p.certificate else None] for p in f.points]
+        print(tabulate(rows, headers=["propeller", "motor", "battery", s1.label, s2.label,
+                                      "ties", f"gap ({args.objectives[0]})"],
+                       floatfmt=".6g", missingval="-"))
         if f.agrees:
             print(f"enumeration: the same {len(f.exact)} non-dominated designs")
         else:

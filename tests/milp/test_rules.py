@@ -23,7 +23,8 @@ import numpy as np
 import pytest
 from scipy.optimize import Bounds, LinearConstraint, linprog, milp
 
-from milp import INF, Model, ModelError, UnboundedExpressionError
+from milp import INF, LinExpr, Model, ModelError, UnboundedExpressionError, rules
+from milp.bnb import solve
 from milp.rules import (
     EPS_ABSOLUTE,
     EPS_RELATIVE,
@@ -749,3 +750,110 @@ def test_piecewise_linear_needs_a_bounded_x():
     with pytest.raises(UnboundedExpressionError, match="'speed_x'"):
         piecewise_linear(model, x, y, cube, 2.0, 3, name="g")
     assert model.num_rows == 0 and model.num_columns == 2
+
+
+# --- approximations exact at given points (tangents), and forbidden combinations -------------
+
+
+def _pow15(v):
+    return v**1.5
+
+
+def _pow15_slope(v):
+    return 1.5 * v**0.5
+
+
+def test_tangent_breakpoints_envelope_is_exact_at_the_points_and_below_g_elsewhere():
+    points = np.array([3.0, 7.5, 8.0, 20.0])
+    xs, ys = rules.tangent_breakpoints(points, 25.0, 9, _pow15, _pow15_slope)
+    assert len(xs) == len(ys) == 10 and xs[0] == 0.0 and xs[-1] == 25.0
+    assert np.all(np.diff(xs) > 0) and np.all(np.diff(ys) > 0)
+    m = Model("t")
+    x = m.add_column("x", 0.0, 25.0)
+    y = m.add_column("y", -100.0, 200.0)
+    pwl = rules.piecewise_linear(m, x, y, _pow15, 25.0, 9, name="g", breakpoints=xs,
+                                 breakpoint_values=ys)
+    for a in points:  # exact at each given point, which lies inside a region
+        assert pwl.value(a) == pytest.approx(a**1.5, rel=1e-12)
+        assert not np.any(np.isclose(xs, a, rtol=1e-9, atol=0))
+    grid = np.linspace(0.0, 25.0, 2001)
+    assert all(pwl.value(t) <= t**1.5 + 1e-9 for t in grid)  # a relaxation
+    # The model agrees with the approximation at a fixed x: minimise and maximise y.
+    for a in points:
+        m.set_bounds(x, a, a)
+        for sense in ("minimize", "maximize"):
+            m.set_objective(y, sense)
+            res = solve(m)
+            assert res.status == "optimal" and res.objective == pytest.approx(a**1.5, rel=1e-7)
+
+
+def test_tangent_breakpoints_refuse_too_many_points_and_bad_order():
+    with pytest.raises(ModelError, match="tangent points for 2 regions"):
+        rules.tangent_breakpoints([1.0, 2.0, 3.0], 5.0, 2, _pow15, _pow15_slope)
+    with pytest.raises(ModelError, match="increase strictly"):
+        rules.tangent_breakpoints([2.0, 1.0], 5.0, 2, _pow15, _pow15_slope)
+
+
+def test_tangent_points_merge_close_values_and_check_the_domain():
+    pts = rules.tangent_points([5.0, 1.0, 1.0 + 1e-9, 3.0, 3.0])
+    assert pts.tolist() == [1.0, 3.0, 5.0]
+    with pytest.raises(ModelError, match="must lie in"):
+        rules.tangent_points([0.0, 1.0])
+    with pytest.raises(ModelError, match="must lie in"):
+        rules.tangent_points([2.0], 1.0)
+
+
+def test_tangent_envelope_is_exact_at_its_points_and_refines():
+    m = Model("t")
+    x = m.add_column("x", 0.0, 10.0)
+    y = m.add_column("y", -50.0, 100.0)
+    env = rules.tangent_envelope(m, x, y, _pow15, _pow15_slope, [2.0, 6.0], name="eq60")
+    assert m.row_labels[-2:] == ["eq60.t1", "eq60.t2"]
+    assert env.is_exact_at(2.0) and env.is_exact_at(6.0) and not env.is_exact_at(4.0)
+    m.set_objective(y, "minimize")
+    for a, exact in ((2.0, True), (6.0, True), (4.0, False)):
+        m.set_bounds(x, a, a)
+        res = solve(m)
+        assert res.status == "optimal"
+        assert res.objective <= a**1.5 + 1e-9  # never above g: a relaxation
+        assert (res.objective == pytest.approx(a**1.5, rel=1e-9)) is exact
+    env.add_point(m, 4.0)
+    assert env.is_exact_at(4.0) and m.row_labels[-1] == "eq60.t3"
+    assert solve(m).objective == pytest.approx(8.0, rel=1e-9)
+    row = m.row(m.row_labels.index("eq60.t3"))
+    assert row.meta["rule"] == "tangent" and row.meta["point"] == 4.0
+
+
+def test_max_secant_error_bounds_the_error_everywhere():
+    m = Model("t")
+    x = m.add_column("x", 0.0, 40.0)
+    y = m.add_column("y", 0.0, 300.0)
+    pwl = rules.piecewise_linear(m, x, y, _pow15, 40.0, 7, name="g",
+                                 g_inverse=lambda v: v ** (2 / 3))
+    bound = pwl.max_secant_error(lambda s: (s / 1.5) ** 2)
+    grid = np.linspace(0.0, 40.0, 20001)
+    errors = np.array([pwl.value(t) - t**1.5 for t in grid])
+    assert errors.max() <= bound and bound <= errors.max() * (1 + 1e-6) + 1e-9
+    part = pwl.max_secant_error(lambda s: (s / 1.5) ** 2, (20.0, 40.0))
+    inside = errors[grid >= 20.0].max()
+    assert inside <= part < bound
+
+
+def test_forbid_combination_is_exact_on_one_hot_batteries():
+    m = Model("t")
+    p = m.add_binary("p")
+    q = m.add_binary("q")
+    bs = [m.add_binary(f"b{k}") for k in range(3)]
+    m.add_row(LinExpr.sum(bs), "==", 1, label="onehot")
+    row = rules.forbid_combination(m, [p, q], [bs[0], bs[2]], label="no")
+    assert row >= 0 and m.row(row).meta["rule"] == "forbidden combination"
+    assert rules.forbid_combination(m, [p, q], [], label="none") == -1
+    for bits in itertools.product((0, 1), repeat=2):
+        for k in range(3):
+            point = np.zeros(m.num_columns)
+            point[[p.index, q.index]] = bits
+            point[bs[k].index] = 1.0
+            allowed = not (all(bits) and k in (0, 2))
+            assert (not m.violations(point)) is allowed, (bits, k)
+    with pytest.raises(ModelError):
+        rules.forbid_combination(m, [p], [p], label="same")

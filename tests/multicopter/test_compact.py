@@ -25,6 +25,8 @@ ASSUMPTIONS = paper_assumptions()
 
 REPLACED = {"time_constant", "act_roll_inertia", "act_pitch_inertia", "frame_roll_inertia",
             "frame_pitch_inertia"}
+APPROXIMATION_BLOCKS = {"n3_regions", "n3_z", "roll_regions", "roll_z", "pitch_regions",
+                        "pitch_z"}  # the compact layout writes tangent rows instead
 NEW = {"time_constant_pm", "roll_prop_dist2", "roll_motor_dist2", "pitch_prop_dist2",
        "pitch_motor_dist2"}
 
@@ -47,15 +49,17 @@ def test_compact_size_is_the_formula(catalog, na):
     cons = build(catalog, ASSUMPTIONS, Spec(na, 0.0, "flight-time", "consistent"))
     comp = build(catalog, ASSUMPTIONS, Spec(na, 0.0, "flight-time", "compact"))
     blocks = comp.layout.blocks
-    assert set(blocks) == set(cons.layout.blocks) - REPLACED | NEW
+    assert set(blocks) == set(cons.layout.blocks) - REPLACED - APPROXIMATION_BLOCKS | NEW
     assert blocks["time_constant_pm"].size == P * M
     inertia = sum(blocks[f"{axis}_{c}_dist2"].size for axis in ("roll", "pitch")
                   for c in ("prop", "motor"))
     assert inertia == (P + M) * arms * 2
     for key in set(blocks) - NEW:  # every other block as in the consistent layout
         assert blocks[key].size == cons.layout.blocks[key].size, key
+    approximation_columns = sum(cons.layout.blocks[k].size for k in APPROXIMATION_BLOCKS)
     assert comp.model.num_columns == (cons.model.num_columns - P * M * B + P * M
-                                      - (P * M + P) * arms * 2 + (P + M) * arms * 2)
+                                      - (P * M + P) * arms * 2 + (P + M) * arms * 2
+                                      - approximation_columns)
 
     def rows(form, stem):
         return sum(1 for label in form.model.row_labels if label.startswith(stem))
@@ -66,17 +70,27 @@ def test_compact_size_is_the_formula(catalog, na):
     # rule 1 per propeller: 4 + 1 + 1 + ... rows per arm
     inertia_rows = sum(rows(comp, f"eq{k}[") for k in (46, 49, 52, 55))
     assert inertia_rows == 4 * (P + M) * arms * 2
+    def approximation_rows(form):  # eq. 60 and each arm's eqs. 42-45 (not the rows of x = 0)
+        return sum(1 for label in form.model.row_labels
+                   if label.startswith(("eq60.", "eq42[", "eq44[")) and "]." in label
+                   or label.startswith("eq60."))
+
+    # one tangent row per distinct value: every design's n², every propeller's distance
+    assert comp.pwl["n3"].points == sorted(comp.pwl["n3"].points)
+    assert approximation_rows(comp) == len(comp.pwl["n3"].points) + sum(
+        len(env.points) for key, env in comp.pwl.items() if key != "n3")
     assert comp.model.num_rows == (cons.model.num_rows - 10 * P * M * B + 8 * P * M
                                    - sum(rows(cons, f"eq{k}[") for k in (46, 49, 52, 55))
-                                   + inertia_rows)
+                                   + inertia_rows
+                                   - approximation_rows(cons) + approximation_rows(comp))
 
     def empty(form):  # columns in no row: only the regions of an arm on an axis (N_a = 6, 10)
         A = form.model.matrix().A.tocsc()
         return [form.layout.block_of(form.model.column_name(j)).key
                 for j in range(A.shape[1]) if A.indptr[j + 1] == A.indptr[j]]
 
-    assert sorted(empty(comp)) == sorted(empty(cons))
-    assert set(empty(comp)) <= {"roll_regions", "roll_z", "pitch_regions", "pitch_z"}
+    assert empty(comp) == []  # no region columns, so none left over on an axis
+    assert set(empty(cons)) <= {"roll_regions", "roll_z", "pitch_regions", "pitch_z"}
 
 
 SPECS = ([(obj, na, 0.0) for obj in OBJECTIVES for na in (4, 6, 8)]
@@ -170,7 +184,7 @@ def test_explain_and_audit_describe_the_compact_blocks(capsys):
     a = audit(CATALOG, ASSUMPTIONS, form.spec)
     assert a["comparison"]["layouts"] == ["consistent", "compact"]
     status = {e["key"]: e["status"] for e in a["comparison"]["equations"]}
-    assert status["eq35"] == "written differently" and status["eq60"] == "same"
+    assert status["eq35"] == "written differently" and status["eq60"] == "written differently"
     assert status["eq52"] == "only in the consistent layout"
     assert "Consistent layout vs compact layout" in format_audit(a)
     assert main(["explain", "eq35[p1m1]", "--actuators", "6", "--layout", "compact"]) == 0

@@ -63,13 +63,23 @@ def test_bad_limits_name_their_flag(field, value, flag):
 def test_flags_parse_into_limits():
     parser = argparse.ArgumentParser()
     add_limit_arguments(parser)
-    assert limits_from_args(parser.parse_args([])) is None
+    # Flyable by default: the hover limit is on unless --allow-unflyable drops it.
+    assert limits_from_args(parser.parse_args([])) == DesignLimits(max_hover_throttle=1.0)
+    assert limits_from_args(parser.parse_args(["--allow-unflyable"])) is None
+    assert limits_from_args(parser.parse_args(["--max-hover-throttle", "0.8"])) == DesignLimits(
+        max_hover_throttle=0.8)
+    for bad in ("0", "-1", "nan", "10.5", "inf"):
+        with pytest.raises(UserInputError, match="--max-hover-throttle"):
+            limits_from_args(parser.parse_args(["--max-hover-throttle", bad]))
+    with pytest.raises(UserInputError, match="--allow-unflyable"):
+        limits_from_args(parser.parse_args(["--allow-unflyable", "--max-hover-throttle", "1"]))
     args = parser.parse_args(["--min-flight-time", "20", "--max-time-constant", "80",
                               "--motor-current-limit", "--battery-current-limit",
                               "full-throttle", "--min-thrust-to-weight", "2",
                               "--max-price", "300", "--max-mass", "3.5"])
     limits = limits_from_args(args)
-    assert limits == DesignLimits(20.0, 0.08, "hover", None, "full-throttle", 2.0, 300.0, 3.5)
+    assert limits == DesignLimits(20.0, 0.08, "hover", None, "full-throttle", 2.0, 300.0, 3.5,
+                                  1.0)
     assert limits.active == [label for label in LIMIT_LABELS if label != "limit_motor_power"]
     with pytest.raises(UserInputError, match="--max-time-constant"):
         limits_from_args(parser.parse_args(["--max-time-constant", "-5"]))
@@ -198,10 +208,14 @@ def test_every_limit_row_holds_exactly_where_the_evaluator_says(point_kind, whic
         min_thrust_to_weight=statistics.median(ratios),
         max_price_usd=statistics.median(d.price_usd for d in designs),
         max_mass_kg=statistics.median(d.total_mass_kg + payload for d in designs),
+        max_hover_throttle=statistics.median(d.hover_throttle for d in designs),
     )
     form = build(catalog, A, Spec(na, payload, "price", layout, limits))
     model = form.model
-    for label in LIMIT_LABELS:
+    hover = LIMIT_LABELS[8]  # one row per (propeller, motor) with batteries it cannot hover on
+    pair_rows = [label for label in model.row_labels if label.startswith(hover + "[")]
+    assert pair_rows
+    for label in [*LIMIT_LABELS[:8], *pair_rows]:
         row = model.row(label)
         assert row.provenance.startswith("designer limit:"), label
         assert row.meta["family"] == "designer limit"
@@ -210,7 +224,13 @@ def test_every_limit_row_holds_exactly_where_the_evaluator_says(point_kind, whic
     for d in designs:
         values = _values_at(form, d)
         for check in limit_checks(d, catalog, A, limits):
-            holds, act = _row_holds(model, check.label, values)
+            label = check.label
+            if label == hover:
+                label = f"{hover}[p{d.propeller}m{d.motor}]"
+                if label not in pair_rows:  # the pair hovers on every battery
+                    assert check.holds, (check, d.components)
+                    continue
+            holds, act = _row_holds(model, label, values)
             assert holds == check.holds, (check, d.components, act)
             violated[check.label] += not check.holds
     # Every limit cuts some designs and keeps others (the test can fail both ways).

@@ -92,7 +92,9 @@ def test_exported_lp_solves_to_our_optimum_in_highs(tmp_path, case, na, layout):
 
 def test_npz_holds_the_model_and_the_pure_form_of_eq_10(tmp_path):
     out = tmp_path / "m.npz"
-    assert main(["export", "--actuators", "4", "--case", "I", "-o", str(out)]) == 0
+    # --allow-unflyable: the paper's model as printed, which `solved` builds
+    assert main(["export", "--actuators", "4", "--case", "I", "--allow-unflyable",
+                 "-o", str(out)]) == 0
     form, ours = solved("I", 4, "paper")
     mf = form.model.matrix()
     d = np.load(out)  # no pickled objects: allow_pickle stays False

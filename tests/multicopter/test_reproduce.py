@@ -100,3 +100,48 @@ def test_reproduce_command_json_has_the_contract_keys():
     assert {"propeller", "motor", "battery", "flight_time_min", "time_constant_ms",
             "price_usd"} <= set(d["paper"])
     assert {"flight_time_min", "time_constant_ms", "price_usd"} <= set(d["at_paper_pick"])
+
+
+def test_tables_print_certificates_and_hover_throttles(exact_comparisons):
+    """Every pick of the 9 designs is certified (gap 0 by enumeration here), and the tables show
+    both throttles: two of our Test III picks cannot hover, the paper's own picks all can."""
+    text = format_design_tables(exact_comparisons)
+    assert text.count("certificate: gap to the exact optimum") == 3
+    assert text.count("hover throttle (%), ours | the paper's pick") == 3
+    unflyable = {(c.test_case, c.actuators) for c in exact_comparisons if not c.shown.flyable}
+    assert unflyable == {("III", 4), ("III", 6)}
+    assert all(c.at_paper_pick.flyable for c in exact_comparisons)
+    assert all(c.optimum.certificate.certified for c in exact_comparisons)
+
+
+@pytest.mark.parametrize("layout", ["paper", "compact"])
+def test_a_hover_headroom_of_79_percent_gives_table_10s_battery(layout):
+    """ERRATA C4: with the hover throttle at most 0.79 the min-τ optimum is the printed
+    (1, 1, 1) at every N_a; with 1.0 it is not."""
+    from multicopter.constraints import DesignLimits
+    from multicopter.formulation import Spec
+    from multicopter.optimize import solve_design
+
+    for limit, expected in ((0.79, [(1, 1, 1)] * 3), (1.0, [(1, 1, 2), (1, 1, 2), (1, 1, 3)])):
+        picks = [solve_design(CATALOG, ASSUMPTIONS,
+                              Spec(na, 0.0, "time-constant", layout,
+                                   DesignLimits(max_hover_throttle=limit)), "bnb").design
+                 for na in (4, 6, 8)]
+        assert picks == expected, limit
+
+
+def test_paper_layout_certificates_are_within_1e_3_on_the_paper_catalog():
+    """Issue 13: the paper layout's certificate (MILP bound less the secants' proven excess)
+    closes to 1e-3 on its own catalog, for every objective and N_a."""
+    from multicopter.formulation import OBJECTIVES, Spec
+    from multicopter.optimize import solve_design
+
+    for objective in OBJECTIVES:
+        for na in (4, 6, 8):
+            res = solve_design(CATALOG, ASSUMPTIONS, Spec(na, 0.0, objective, "paper"), "bnb",
+                               find_ties=False)
+            cert = res.certificate
+            exact = solve_design(CATALOG, ASSUMPTIONS, Spec(na, 0.0, objective, "paper"),
+                                 "enumerate")
+            assert cert.bound <= exact.objective * (1 + 1e-12), (objective, na)
+            assert cert.gap <= 1e-3, (objective, na, cert)

@@ -115,11 +115,11 @@ def test_sweep_command_json_and_plot(tmp_path, capsys):
     out = capsys.readouterr()
     data = json.loads(out.out)
     assert data["objective_name"] == "time-constant"
-    assert data["limits"] == {"max_price_usd": 260.0}
+    assert data["limits"] == {"max_price_usd": 260.0, "max_hover_throttle": 1.0}
     assert [p["payload_kg"] for p in data["points"]] == [0.0, 1.0]
     for p in data["points"]:
         spec = Spec(4, p["payload_kg"], "time-constant", "paper",
-                    DesignLimits(max_price_usd=260.0))
+                    DesignLimits(max_price_usd=260.0, max_hover_throttle=1.0))
         opt, ties = best_within_limits(PAPER, A, spec)
         assert (p["propeller"], p["motor"], p["battery"]) in (
             {opt.components} | {t.components for t in ties})
