@@ -56,5 +56,8 @@ def test_power_across_n_a_compares_total_power(capsys):
     data = json.loads(capsys.readouterr().out)
     totals = {d["actuators"]: d["total_power_w"] for d in data["designs"]}
     for d in data["designs"]:
-        assert d["total_power_w"] == pytest.approx(d["actuators"] * d["milp"]["x17"], rel=1e-4)
+        # the exact power of all propellers (the MILP's x17 carries the paper's secant excess)
+        assert d["total_power_w"] == pytest.approx(
+            d["actuators"] * d["certificate"]["exact_objective"], rel=1e-12)
+        assert d["total_power_w"] == pytest.approx(d["actuators"] * d["milp"]["x17"], rel=1e-3)
     assert data["best"]["actuators"] == min(totals, key=totals.get)
