@@ -15,6 +15,12 @@ What a user catalog must give beyond the paper's printed columns:
   read as a tube; see :func:`multicopter.physics.motor_rotor_inertia_kg_m2`), not both.
 - Current and power limits (``max_current_a``, ``max_power_w``) are optional; a missing limit
   is reported as "no limit" (infinity), never invented.
+
+Named catalogs: wherever a catalog folder is asked for, a name of :data:`NAMED_CATALOGS`
+(``market``: ``reference/catalogs/market``, built by :mod:`multicopter.market`) may stand
+for it. :func:`resolve_catalog_dir` is the one place names are resolved; a bare name always
+means the named catalog, even where a folder of that name sits in the working directory
+(reach such a folder as ``./market``), so that a command means the same from every folder.
 """
 
 from __future__ import annotations
@@ -32,6 +38,9 @@ from .data import reference_dir
 from .errors import CatalogError
 
 INCH_M = 0.0254
+
+NAMED_CATALOGS: Mapping[str, tuple[str, ...]] = {"market": ("catalogs", "market")}
+"""Catalog names and their folder inside ``reference/``."""
 
 
 @dataclass(frozen=True)
@@ -352,6 +361,27 @@ def _batteries(path: Path) -> tuple[Battery, ...]:
     )
 
 
+def resolve_catalog_dir(directory: str | Path | None) -> Path:
+    """The folder a ``--catalog`` value means.
+
+    Parameters
+    ----------
+    directory : str, Path or None
+        ``None``: the paper's catalog (``reference/``). A string equal to a key of
+        :data:`NAMED_CATALOGS` (no path separator): that catalog, whatever the working
+        directory holds; ``./market`` names a folder. Anything else: a folder path.
+
+    Returns
+    -------
+    Path
+    """
+    if directory is None:
+        return reference_dir()
+    if isinstance(directory, str) and directory in NAMED_CATALOGS:
+        return reference_dir().joinpath(*NAMED_CATALOGS[directory])
+    return Path(directory)
+
+
 def load_catalog(
     directory: str | Path | None = None, *, cp_fallback: Mapping[int, float] | None = None
 ) -> Catalog:
@@ -360,9 +390,10 @@ def load_catalog(
     Parameters
     ----------
     directory : str or Path, optional
-        Folder with ``propellers.csv``, ``motors.csv``, ``batteries.csv``. ``None`` (or the
-        project's ``reference/`` folder itself) means the paper's datasheets, whose missing C_p
-        come from ``reference/assumptions.toml``.
+        Folder with ``propellers.csv``, ``motors.csv``, ``batteries.csv``, or a catalog name of
+        :data:`NAMED_CATALOGS` (see :func:`resolve_catalog_dir`). ``None`` (or the project's
+        ``reference/`` folder itself) means the paper's datasheets, whose missing C_p come
+        from ``reference/assumptions.toml``.
     cp_fallback : Mapping[int, float], optional
         C_p by propeller number for rows without a ``cp`` value. Defaults to the assumptions'
         ``propeller_cp`` for the paper's catalog, and to nothing for any other folder.
@@ -378,7 +409,7 @@ def load_catalog(
         non-positive mass, diameter, capacity, voltage, KV or resistance, a duplicate component
         number; the message names the file, row and field.
     """
-    folder = Path(directory) if directory is not None else reference_dir()
+    folder = resolve_catalog_dir(directory)
     if not folder.is_dir():
         raise CatalogError(folder, "catalog folder not found")
     if cp_fallback is None and folder.resolve() == reference_dir().resolve():

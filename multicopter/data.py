@@ -8,6 +8,7 @@ is looked for first, so that an installed package never reads a stray checkout.
 from __future__ import annotations
 
 import csv
+import os
 from pathlib import Path
 
 _PACKAGE_DIR = Path(__file__).resolve().parent
@@ -34,6 +35,19 @@ def reference_dir() -> Path:
         f"reference data not found: looked for {_PACKAGE_DIR / '_reference'} (installed) "
         f"and {_PACKAGE_DIR.parent / 'reference'} (checkout)"
     )
+
+
+def market_data_dir() -> Path:
+    """The raw market data the market catalog is built from (not part of the project).
+
+    Returns
+    -------
+    Path
+        ``$MARKET_DATA_DIR`` if set, else ``<checkout>/../shared/market-data`` (it may not
+        exist: the built catalog is committed under ``reference/catalogs/market``).
+    """
+    env = os.environ.get("MARKET_DATA_DIR")
+    return Path(env) if env else _PACKAGE_DIR.parent.parent / "shared" / "market-data"
 
 
 def reference_path(*parts: str) -> Path:

@@ -1,9 +1,12 @@
-"""Write a template catalog, check a catalog folder, or write a synthetic one.
+"""Write a template catalog, check a catalog folder, write a synthetic one, build the market one.
 
 A catalog is a folder with ``propellers.csv``, ``motors.csv`` and ``batteries.csv`` (units in
-the column names; see the README.txt that ``--template`` writes). ``--check`` validates every
-file, row and field and prints the counts and value ranges; the first error names the file,
-the row and the field and exits with status 2. User catalogs are optimized with
+the column names; see the README.txt that ``--template`` writes), or a catalog name
+(``market``). ``--check`` validates every file, row and field and prints the counts and value
+ranges; the first error names the file, the row and the field and exits with status 2.
+``--build-market`` rebuilds ``reference/catalogs/market`` from the raw market data
+(``../shared/market-data`` or ``$MARKET_DATA_DIR``, or ``--data DIR``) and prints what it kept
+and left out. User catalogs are optimized with
 ``--catalog DIR --layout consistent`` (the paper layout of Table 4 fits only the paper's
 4 × 3 × 4 catalog).
 """
@@ -17,10 +20,13 @@ from pathlib import Path
 
 from .. import physics
 from ..catalog import INCH_M, Battery, Catalog, Motor, Propeller, load_catalog
+from ..data import reference_dir
 from ..errors import UserInputError
+from ..market import build_market_catalog, write_market_catalog
 from ..synthetic import synthetic_catalog, write_catalog
 
-HELP = "write a template catalog (--template), check one (--check) or write a synthetic one"
+HELP = ("write a template catalog (--template), check one (--check), write a synthetic one "
+        "(--synthetic) or rebuild the market catalog (--build-market)")
 
 TEMPLATE_README = """\
 Component catalog for `multicopter ... --catalog DIR --layout consistent`
@@ -94,13 +100,24 @@ def template_catalog() -> Catalog:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """``--template DIR`` | ``--check DIR`` | ``--synthetic DIR --size P M B --seed S``."""
+    """``--template DIR`` | ``--check DIR`` | ``--synthetic DIR --size P M B --seed S`` |
+    ``--build-market [--data DIR] [--out DIR]``."""
     what = parser.add_mutually_exclusive_group(required=True)
     what.add_argument("--template", metavar="DIR",
                       help="write the three CSV files with example rows and a README.txt")
-    what.add_argument("--check", metavar="DIR", help="validate a catalog folder, print a summary")
+    what.add_argument("--check", metavar="DIR",
+                      help="validate a catalog folder (or the name 'market'), print a summary")
     what.add_argument("--synthetic", metavar="DIR",
                       help="write a seeded synthetic catalog (multicopter.synthetic)")
+    what.add_argument("--build-market", action="store_true",
+                      help="rebuild the market catalog from the raw market data "
+                      "(multicopter.market)")
+    parser.add_argument("--data", metavar="DIR", default=None,
+                        help="--build-market: the raw market data folder (default: "
+                        "$MARKET_DATA_DIR or ../shared/market-data from the project root)")
+    parser.add_argument("--out", metavar="DIR", default=None,
+                        help="--build-market: where to write (default: "
+                        "reference/catalogs/market)")
     parser.add_argument("--size", type=int, nargs=3, metavar=("P", "M", "B"), default=(10, 8, 6),
                         help="--synthetic: numbers of propellers, motors, batteries "
                         "(default 10 8 6)")
@@ -152,6 +169,15 @@ def summary(catalog: Catalog) -> list[str]:
 
 def run(args: argparse.Namespace) -> int:
     """Write or check a catalog; 2 for a malformed one (one line naming file, row, field)."""
+    if (args.data is not None or args.out is not None) and not args.build_market:
+        raise UserInputError("--data and --out go with --build-market")
+    if args.build_market:
+        build = build_market_catalog(args.data)
+        print("\n".join(build.report()))
+        out = args.out if args.out is not None else reference_dir() / "catalogs" / "market"
+        for path in write_market_catalog(build, out):
+            print(f"wrote {path}")
+        return 0
     if args.check is not None:
         catalog = load_catalog(args.check)
         print("\n".join(summary(catalog)))
