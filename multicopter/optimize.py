@@ -16,8 +16,8 @@ assignment, free of the integrality tolerance's slack through the big-M rows.
 
 Certificates: every answer carries a :class:`Certificate`: the pick's objective under the exact
 physics, a proven lower bound on the exact optimum over every design, and their relative gap.
-In the consistent and compact layouts the approximations are exact at every design (breakpoints
-or tangents at the catalog's values), so the MILP's own bound is a bound of the exact problem; in
+In the consistent and compact layouts the approximations are exact at every design (tangents at
+the catalog's values, as regions or as rows), so the MILP's own bound bounds the exact problem; in
 the paper layout the secants' proven excess (:meth:`Formulation.objective_overestimate`) is
 taken off it. Enumeration is exhaustive: its gap is 0.
 
@@ -281,15 +281,20 @@ def solve_design(
         res = _solve_model(form, solver, options)
         results.append(res)
         refinements += 1
-    if res.status != "optimal" or res.x is None:
+    if res.x is None:
         return DesignResult(spec, solver, res.status, None, res.objective, None,
                             nodes=sum(r.nodes for r in results),
                             seconds=time.perf_counter() - start, results=results,
-                            refinements=refinements)
+                            refinements=refinements,
+                            message=_infeasible_reason(catalog, assumptions, spec, res.status))
+    # A time or node limit with an incumbent: the incumbent is reported with its certificate
+    # (the tree's bound says how far from the exact optimum it can be); no tie search.
     found = form.design_of(res.x)
     values = {f"x{k}": form.si(f"x{k}", form.value(res.x, f"x{k}")) for k in range(1, 22)}
     candidates: list[tuple[int, int, int]] = [found]
-    if find_ties and "pool" in res.stats:
+    if res.status != "optimal":
+        pass
+    elif find_ties and "pool" in res.stats:
         candidates += _ties_from_pool(form, res, found)
     elif find_ties:
         tied = found
@@ -318,6 +323,16 @@ def solve_design(
         milp_values=values, results=results, certificate=certificate,
         refinements=refinements,
     )
+
+
+def _infeasible_reason(catalog: Catalog, assumptions: Assumptions, spec: Spec,
+                       status: str) -> str:
+    """One line when no design can hover (the commonest reason a design problem has none)."""
+    if status != "infeasible":
+        return ""
+    from .constraints import hover_diagnosis
+
+    return hover_diagnosis(catalog, assumptions, spec) or ""
 
 
 def _exact_tie(value: float, best_value: float) -> bool:
@@ -384,7 +399,8 @@ def _enumerate(catalog: Catalog, assumptions: Assumptions, spec: Spec) -> Design
     seconds = time.perf_counter() - start
     if optimum is None:
         return DesignResult(spec, "enumerate", "infeasible", None, math.nan, None,
-                            seconds=seconds)
+                            seconds=seconds,
+                            message=_infeasible_reason(catalog, assumptions, spec, "infeasible"))
     value = objective(spec.objective).value(optimum) * OBJECTIVE_UNITS[spec.objective][0]
     # Enumeration order is (propeller, motor, battery): the optimum is the smallest of its ties.
     return DesignResult(

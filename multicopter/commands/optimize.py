@@ -144,7 +144,7 @@ def _diagnosis(catalog, assumptions, spec) -> str:
     from ..formulation import build
 
     hover = hover_diagnosis(catalog, assumptions, spec)
-    if hover is not None:
+    if hover is not None:  # solve_design's own reason
         return f"N_a = {spec.n_actuators}: infeasible: {hover}"
     return f"N_a = {spec.n_actuators}: " + diagnose(build(catalog, assumptions, spec)).message
 

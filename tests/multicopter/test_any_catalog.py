@@ -99,3 +99,18 @@ def test_every_layout_agrees_with_enumeration_on_many_small_problems():
         if exact.status == "optimal":
             assert ours.design in {exact.design, *exact.ties}, spec
             assert ours.certificate.certified, (spec, ours.certificate)
+
+
+def test_a_stopped_solve_reports_its_incumbent_with_an_honest_bound():
+    """A node limit: the incumbent comes back with a certificate whose bound is still a bound
+    of the exact optimum, and which does not claim to be certified unless it is."""
+    catalog = wide_catalog(31, 6, 5, 5)
+    spec = Spec(4, 0.8, "flight-time", "compact", FLYABLE)
+    exact = solve_design(catalog, ASSUMPTIONS, spec, "enumerate")
+    stopped = solve_design(catalog, ASSUMPTIONS, spec, "bnb", node_limit=2)
+    assert stopped.status == "node_limit" and stopped.design is not None
+    cert = stopped.certificate
+    assert cert.bound <= exact.objective * (1 + 1e-12)
+    assert cert.exact_objective >= exact.objective * (1 - 1e-12)
+    assert cert.certified == (cert.gap <= 1e-6)
+    assert not stopped.ties  # no tie search in an unfinished tree
