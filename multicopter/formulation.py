@@ -334,7 +334,7 @@ def build(catalog: Catalog, assumptions: Assumptions, spec: Spec) -> Formulation
         return _Builder(catalog, assumptions, spec).build()
 
 
-TANGENT_POINTS_MAX = 4096
+TANGENT_POINTS_MAX = 16384
 """At most this many tangent rows per approximation in the compact layout; a catalog with more
 distinct values gets a spread subset, and :meth:`Formulation.refine` adds the pick's own."""
 
