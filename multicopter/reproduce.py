@@ -230,7 +230,7 @@ def format_design_tables(comparisons: list[DesignComparison]) -> str:
             _certificate_cell(c) for c in rows]])
         body.append(["hover throttle (%), ours | the paper's pick", *[
             f"{100 * c.shown.hover_throttle:.0f} | {100 * c.at_paper_pick.hover_throttle:.0f}"
-            + ("" if c.shown.flyable else " (ours cannot hover: C5)") for c in rows]])
+            + ("" if c.shown.flyable else " (ours cannot hover: F11)") for c in rows]])
         at_pick = [
             ["at the paper's pick: time constant (ms)", *[
                 _cell(c.at_paper_pick.time_constant_ms, c.paper["time_constant_ms"], case,
