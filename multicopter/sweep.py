@@ -47,6 +47,7 @@ from .optimize import (
     reported_among_ties,
     solve_design,
 )
+from .parallel import Failed, Problem, run_all
 
 MAX_GRID_POINTS = 1000
 
@@ -138,7 +139,38 @@ _TABLE_OBJECTIVES = ("flight-time", "time-constant", "price")
 
 # --- payload sweep ---------------------------------------------------------------------------
 
-Progress = Callable[[int, int, DesignResult], None]
+Progress = Callable[[int, int, float, DesignResult], None]
+"""Told of each finished design problem: (finished so far, total, elapsed seconds, result)."""
+
+
+def solve_stripped(catalog: Catalog, assumptions: Assumptions, spec: Spec, solver: str,
+                   options: dict[str, Any]) -> DesignResult:
+    """:func:`solve` without the solver's raw results (its points and pools), which a worker
+    process would otherwise send back for nothing."""
+    res = solve(catalog, assumptions, spec, solver, **options)
+    res.results = []
+    return res
+
+
+def solve_many(catalog: Catalog, assumptions: Assumptions, specs: Sequence[Spec], solver: str,
+               *, jobs: int = 1, dask_address: str | None = None,
+               progress: Progress | None = None, **options: Any) -> list[DesignResult]:
+    """Every spec's design problem (:func:`solve`), serially, in ``jobs`` processes or on a
+    Dask cluster (:mod:`multicopter.parallel`), in the order of ``specs``; a problem that
+    fails comes back with status ``error`` and the error in ``message``."""
+    problems = [Problem(solve_stripped, (catalog, assumptions, spec, solver, options))
+                for spec in specs]
+    out = run_all(problems, jobs=jobs, dask_address=dask_address,
+                  progress=None if progress is None else
+                  lambda k, n, t, r: progress(k, n, t, _result_of(r, specs, solver)))
+    return [_result_of(r, [spec], solver) for r, spec in zip(out, specs, strict=True)]
+
+
+def _result_of(result: Any, specs: Sequence[Spec], solver: str) -> DesignResult:
+    if isinstance(result, Failed):
+        return DesignResult(specs[0], solver, "error", None, math.nan, None,
+                            message=result.error)
+    return result
 
 
 @dataclass
@@ -193,7 +225,7 @@ class Sweep:
 def payload_sweep(catalog: Catalog, assumptions: Assumptions, payloads: Sequence[float],
                   actuators: Sequence[int], objective_name: str, *, layout: str = "paper",
                   solver: str = "bnb", limits: Any = None, progress: Progress | None = None,
-                  **options: Any) -> Sweep:
+                  jobs: int = 1, dask_address: str | None = None, **options: Any) -> Sweep:
     """The best design for every payload and N_a.
 
     Parameters
@@ -211,16 +243,14 @@ def payload_sweep(catalog: Catalog, assumptions: Assumptions, payloads: Sequence
     limits : DesignLimits, optional
         The designer's limits.
     progress : callable, optional
-        Called after each solve with (k, total, result), k from 1.
+        Told of each finished solve (:data:`Progress`).
+    jobs, dask_address
+        Where the design problems run (:func:`solve_many`); the result is the serial one.
     """
     specs = [Spec(na, float(m), objective_name, layout, limits)
              for m in payloads for na in actuators]
-    results = []
-    for k, spec in enumerate(specs, start=1):
-        res = solve(catalog, assumptions, spec, solver, **options)
-        results.append(res)
-        if progress is not None:
-            progress(k, len(specs), res)
+    results = solve_many(catalog, assumptions, specs, solver, jobs=jobs,
+                         dask_address=dask_address, progress=progress, **options)
     return Sweep(objective_name, layout, solver, results)
 
 

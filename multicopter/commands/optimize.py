@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
 
 from tabulate import tabulate
 
@@ -20,7 +21,9 @@ from ..catalog import load_catalog
 from ..errors import UserInputError
 from ..formulation import OBJECTIVE_UNITS, OBJECTIVES, TEST_CASES, Spec
 from ..layout import LAYOUTS
-from ..optimize import SOLVERS, DesignResult, solve_design
+from ..optimize import SOLVERS, DesignResult
+from ..parallel import add_parallel_arguments, parallel_options
+from ..sweep import solve_many
 
 HELP = "choose the best propeller, motor and battery for an objective"
 
@@ -57,11 +60,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-ties", action="store_true",
                         help="do not search for other optimal designs")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
-    try:
-        from ..constraints import add_limit_arguments
-    except ImportError:  # the designer limits are optional
-        return
+    parser.add_argument("--quiet", action="store_true",
+                        help="no progress lines on stderr (one per finished N_a, and the "
+                        "branch-and-bound's own every few seconds of a long solve)")
+    from ..constraints import add_limit_arguments
+
     add_limit_arguments(parser)
+    add_parallel_arguments(parser)
 
 
 def resolve_design_problem(args: argparse.Namespace) -> tuple[str, float]:
@@ -106,15 +111,17 @@ def make_spec(args: argparse.Namespace, n_actuators: int, layout: str) -> Spec:
 def run(args: argparse.Namespace) -> int:
     """Solve one MILP per N_a and print the designs."""
     catalog, assumptions, layout = load_inputs(args)
-    options = {} if args.time_limit is None else {"time_limit": args.time_limit}
-    results: list[DesignResult] = []
-    for na in args.actuators:
-        spec = make_spec(args, na, layout)
-        res = solve_design(catalog, assumptions, spec, args.solver,
-                           find_ties=not args.no_ties, **options)
+    options: dict = {} if args.time_limit is None else {"time_limit": args.time_limit}
+    if args.quiet and args.solver == "bnb":
+        options["progress_interval"] = None
+    parallel = parallel_options(args)
+    specs = [make_spec(args, na, layout) for na in args.actuators]
+    results: list[DesignResult] = solve_many(
+        catalog, assumptions, specs, args.solver, find_ties=not args.no_ties,
+        progress=None if args.quiet else _progress_line, **parallel, **options)
+    for spec, res in zip(specs, results, strict=True):
         if res.status == "infeasible":
             res.message = _diagnosis(catalog, assumptions, spec)
-        results.append(res)
     best = _best(results)
     if args.json:
         print(json.dumps({
@@ -129,6 +136,12 @@ def run(args: argparse.Namespace) -> int:
         return 0
     print(format_results(results, best))
     return 0
+
+
+def _progress_line(k: int, total: int, elapsed: float, res: DesignResult) -> None:
+    pick = f" {res.design}" if res.design else ""
+    print(f"[{k}/{total}, {elapsed:.1f} s] N_a {res.spec.n_actuators}: {res.status}{pick} "
+          f"in {res.seconds:.1f} s", file=sys.stderr, flush=True)
 
 
 def _best(results: list[DesignResult]) -> DesignResult | None:

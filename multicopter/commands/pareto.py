@@ -19,7 +19,8 @@ from tabulate import tabulate
 from ..constraints import limits_from_args
 from ..errors import UserInputError
 from ..formulation import OBJECTIVES
-from ..sweep import DISPLAY, pareto_front, plot_pareto
+from ..parallel import Failed, Problem, parallel_options, run_all
+from ..sweep import DISPLAY, ParetoFront, pareto_front, plot_pareto
 from .sweep import add_common_arguments, load, solver_options
 
 HELP = "non-dominated designs of two objectives (ε-constraint MILPs checked by enumeration)"
@@ -48,12 +49,29 @@ def run(args: argparse.Namespace) -> int:
     def progress(k: int, line: str) -> None:
         print(f"[solve {k}] {line}", file=sys.stderr, flush=True)
 
-    fronts = [
-        pareto_front(catalog, assumptions, args.objectives, na, args.payload,
-                     layout=layout, solver=args.solver, limits=limits,
-                     progress=None if args.quiet else progress, **options)
-        for na in actuators
-    ]
+    parallel = parallel_options(args)
+    if parallel["jobs"] == 1 and parallel["dask_address"] is None:
+        fronts = [
+            pareto_front(catalog, assumptions, args.objectives, na, args.payload,
+                         layout=layout, solver=args.solver, limits=limits,
+                         progress=None if args.quiet else progress, **options)
+            for na in actuators
+        ]
+    else:  # one front per worker; a line per finished front
+        def finished(k: int, total: int, elapsed: float, front) -> None:
+            if not args.quiet:
+                what = (f"N_a {front.n_actuators}: {len(front.points)} designs"
+                        if isinstance(front, ParetoFront) else f"failed: {front.error}")
+                print(f"[{k}/{total}, {elapsed:.1f} s] {what}", file=sys.stderr, flush=True)
+
+        problems = [Problem(pareto_front, (catalog, assumptions, tuple(args.objectives), na,
+                                           args.payload),
+                            (("layout", layout), ("solver", args.solver), ("limits", limits),
+                             *options.items()))
+                    for na in actuators]
+        fronts = run_all(problems, **parallel, progress=finished)
+    failed = {na: f for na, f in zip(actuators, fronts, strict=True) if isinstance(f, Failed)}
+    fronts = [f for f in fronts if not isinstance(f, Failed)]
     if args.plot:
         plot_pareto(fronts, args.plot)
     if args.json:
@@ -64,7 +82,9 @@ def run(args: argparse.Namespace) -> int:
             "solver": args.solver,
             "limits": limits.to_json() if limits else {},
             "fronts": [f.to_json() for f in fronts],
-            "agrees": all(f.agrees for f in fronts),
+            "failed": [{"actuators": na, "status": "error", "message": f.error}
+                       for na, f in failed.items()],
+            "agrees": all(f.agrees for f in fronts) and not failed,
         }
         if args.plot:
             out["plot"] = args.plot
@@ -89,6 +109,8 @@ def run(args: argparse.Namespace) -> int:
             for line in f.differences():
                 print(f"  {line}")
         print()
+    for na, f in failed.items():
+        print(f"N_a {na}: failed: {f.error}")
     if args.plot:
         print(f"plot: {args.plot}")
     return 0

@@ -21,6 +21,7 @@ from ..constraints import add_limit_arguments, check_actuators, limits_from_args
 from ..errors import UserInputError
 from ..formulation import OBJECTIVES
 from ..optimize import SOLVERS, DesignResult
+from ..parallel import add_parallel_arguments, parallel_options
 from ..sweep import parse_grid, payload_sweep, plot_sweep
 from .optimize import add_design_arguments, load_inputs
 
@@ -41,6 +42,7 @@ def add_common_arguments(parser: argparse.ArgumentParser, actuators_default: lis
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     add_limit_arguments(parser)
+    add_parallel_arguments(parser)
 
 
 def solver_options(args: argparse.Namespace) -> dict[str, Any]:
@@ -71,9 +73,12 @@ def load(args: argparse.Namespace) -> tuple[Catalog, Assumptions, str, list[int]
     return catalog, assumptions, layout, actuators
 
 
-def _progress(k: int, total: int, res: DesignResult) -> None:
-    print(f"[{k}/{total}] payload {res.spec.payload_kg:.2f} kg, N_a {res.spec.n_actuators}: "
-          f"{res.status} in {res.seconds:.1f} s", file=sys.stderr, flush=True)
+def progress_line(k: int, total: int, elapsed: float, res: DesignResult) -> None:
+    """One line on stderr per finished design problem: N of M, elapsed, the pick."""
+    pick = f" {res.design}" if res.design else ""
+    print(f"[{k}/{total}, {elapsed:.1f} s] payload {res.spec.payload_kg:.2f} kg, N_a "
+          f"{res.spec.n_actuators}: {res.status}{pick} in {res.seconds:.1f} s",
+          file=sys.stderr, flush=True)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -81,10 +86,12 @@ def run(args: argparse.Namespace) -> int:
     payloads = parse_grid(args.payload, "--payload")
     limits = limits_from_args(args)
     options = solver_options(args)
+    parallel = parallel_options(args)
     catalog, assumptions, layout, actuators = load(args)
     sweep = payload_sweep(catalog, assumptions, payloads, actuators, args.objective,
                           layout=layout, solver=args.solver, limits=limits,
-                          progress=None if args.quiet else _progress, **options)
+                          progress=None if args.quiet else progress_line, **parallel,
+                          **options)
     if args.plot:
         plot_sweep(sweep, args.plot)
     if args.json:

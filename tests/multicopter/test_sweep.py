@@ -123,7 +123,7 @@ def test_sweep_command_json_and_plot(tmp_path, capsys):
         opt, ties = best_within_limits(PAPER, A, spec)
         assert (p["propeller"], p["motor"], p["battery"]) in (
             {opt.components} | {t.components for t in ties})
-    assert "[2/2] payload 1.00 kg, N_a 4: optimal in" in out.err
+    assert "[2/2, " in out.err and "] payload 1.00 kg, N_a 4: optimal (" in out.err
     assert plot.stat().st_size > 1000
 
 
