@@ -276,11 +276,21 @@ def solve_design(
     res = _solve_model(form, solver, options)
     results = [res]
     refinements = 0
-    while res.status == "optimal" and res.x is not None and form.refine(res.x):
-        # A tangent was missing at the pick (a capped tangent set): solve again with it.
-        res = _solve_model(form, solver, options)
-        results.append(res)
+    bound = _proven_bound(res)
+    while (res.x is not None and not _pick_is_exact(form, res, catalog, assumptions, spec)
+           and form.refine(res.x)):
+        # The pick's exact objective or feasibility differs from the MILP's (a capped tangent
+        # set missed its n²): solve again with its tangent. Every model of the loop is a
+        # relaxation, so each bound holds, and a solve stopped without a point keeps the pick.
+        again = _solve_model(form, solver, options)
+        results.append(again)
         refinements += 1
+        bound = max(bound, _proven_bound(again))
+        if again.x is None:
+            res.status = again.status if again.status != "optimal" else res.status
+            break
+        res = again
+    res.bound = bound
     if res.x is None:
         return DesignResult(spec, solver, res.status, None, res.objective, None,
                             nodes=sum(r.nodes for r in results),
@@ -339,12 +349,35 @@ def _exact_tie(value: float, best_value: float) -> bool:
     return math.isclose(value, best_value, rel_tol=TIE_RELATIVE_TOLERANCE, abs_tol=0.0)
 
 
+def _proven_bound(res: SolveResult) -> float:
+    """What a solve proves about the model's optimum: its bound, or −inf without one."""
+    if res.status == "optimal" and res.x is not None:
+        return min(res.bound, res.objective) if math.isfinite(res.bound) else res.objective
+    if res.status == "infeasible":
+        return math.inf
+    return res.bound if math.isfinite(res.bound) else -math.inf
+
+
+def _pick_is_exact(form: Formulation, res: SolveResult, catalog: Catalog,
+                   assumptions: Assumptions, spec: Spec) -> bool:
+    """Whether the MILP's pick meets every constraint exactly and its exact objective is the
+    MILP's: then no refinement can change the answer."""
+    from .constraints import within_limits
+
+    pick = form.design_of(res.x)
+    point = evaluate(catalog, assumptions, *pick, spec.n_actuators, spec.payload_kg)
+    exact = objective(spec.objective).value(point) * OBJECTIVE_UNITS[spec.objective][0]
+    return (point.feasible and within_limits(point, catalog, assumptions, spec.limits)
+            and exact <= res.objective + 1e-9 * max(1.0, abs(res.objective)))
+
+
 def _certificate(form: Formulation, res: SolveResult, exact_objective: float, catalog: Catalog,
                  assumptions: Assumptions, spec: Spec, solver: str,
                  options: dict[str, Any]) -> Certificate:
     """The bound on the exact optimum behind a MILP's answer (see the module docstring)."""
-    milp_bound = min(res.bound, res.objective) if math.isfinite(res.bound) else res.objective
-    milp_bound -= BOUND_SAFETY * max(1.0, abs(milp_bound))
+    milp_bound = res.bound
+    if math.isfinite(milp_bound):
+        milp_bound -= BOUND_SAFETY * max(1.0, abs(milp_bound))
     if form.exact_at_designs:
         return Certificate.of(exact_objective, milp_bound,
                               f"the MILP's bound; the {spec.layout} layout is exact at every "

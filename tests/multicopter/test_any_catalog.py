@@ -114,3 +114,24 @@ def test_a_stopped_solve_reports_its_incumbent_with_an_honest_bound():
     assert cert.exact_objective >= exact.objective * (1 - 1e-12)
     assert cert.certified == (cert.gap <= 1e-6)
     assert not stopped.ties  # no tie search in an unfinished tree
+
+
+@pytest.mark.parametrize("objective", ["flight-time", "power", "price"])
+def test_a_capped_tangent_set_is_refined_until_the_pick_is_exact(objective, monkeypatch):
+    """With only 3 tangents for n³ the compact model's envelope is far below n³ between them;
+    the refinement adds the pick's tangent until the pick is exact (flight time and power), and
+    does not refine when the pick is already exact (price does not run through n³)."""
+    import multicopter.formulation as formulation
+
+    real = formulation.capped_tangent_points
+    monkeypatch.setattr(formulation, "capped_tangent_points", lambda values: real(values, 3))
+    catalog = wide_catalog(41, 5, 4, 4)
+    spec = Spec(4, 0.8, objective, "compact", FLYABLE)
+    exact = solve_design(catalog, ASSUMPTIONS, spec, "enumerate")
+    ours = solve_design(catalog, ASSUMPTIONS, spec, "bnb", find_ties=False)
+    assert ours.design in {exact.design, *exact.ties}
+    assert ours.certificate.certified
+    if objective == "price":
+        assert ours.refinements == 0
+    else:
+        assert ours.refinements >= 1
