@@ -47,6 +47,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .errors import ModelError, SolutionViolationError, UnboundedExpressionError
+from .feasibility import FEAS_TOL, INT_TOL, fractionality, row_excess
 from .rowstore import RowStore
 
 INF = math.inf
@@ -1149,47 +1150,45 @@ class Model:
         return val
 
     def violations(
-        self, x: Sequence[float] | np.ndarray, tol: float = 1e-6, int_tol: float = 1e-6
+        self, x: Sequence[float] | np.ndarray, tol: float = FEAS_TOL, int_tol: float = INT_TOL
     ) -> list[tuple[str, float]]:
         """Every violated row, bound and integrality at ``x``, worst first.
 
-        A row ``lo <= a·x <= hi`` counts as violated when it misses by more than
-        ``tol · max(1, |bound|)``; a bound likewise; integrality when
-        ``|x_j − round(x_j)| > int_tol``.
+        The rule of :mod:`milp.feasibility`: a row ``lo <= a·x <= hi`` counts as violated
+        when its activity ``a·x`` leaves ``[lo, hi]`` by more than ``tol`` (absolute, not
+        scaled by the bound: on a row of integer columns with a right-hand side of 10⁶ a
+        relative allowance would exceed one integer step); a bound likewise; integrality
+        when ``|x_j − round(x_j)| > int_tol``. A value that is not a finite number
+        violates its bounds.
         """
         mf = self.matrix()
         x = np.asarray(x, dtype=float)
         if x.shape != (mf.n,):
             raise ModelError(f"point has shape {x.shape}, the model has {mf.n} columns")
-        out: list[tuple[str, float, float]] = []
-        ax = mf.A @ x
+        out: list[tuple[str, float]] = []
+        nonfinite = ~np.isfinite(x)
+        rows = row_excess(mf.A, mf.row_lower, mf.row_upper, np.where(nonfinite, 0.0, x))
+        for i in np.flatnonzero(rows > tol):
+            provenance = self._rows.provenance(i)
+            prov = f" ({provenance})" if provenance else ""
+            out.append((f"row {self._rows.label(i)}{prov}", float(rows[i])))
         with np.errstate(invalid="ignore"):
-            over = ax - mf.row_upper
-            under = mf.row_lower - ax
-        for arr, bound in ((over, mf.row_upper), (under, mf.row_lower)):
-            scale = tol * np.maximum(1.0, np.abs(np.where(np.isfinite(bound), bound, 0.0)))
-            bad = np.flatnonzero(arr > scale)
-            for i in bad:
-                provenance = self._rows.provenance(i)
-                prov = f" ({provenance})" if provenance else ""
-                out.append((f"row {self._rows.label(i)}{prov}", float(arr[i]), float(arr[i])))
-        for arr, bound, word in (
-            (x - mf.col_upper, mf.col_upper, "upper"),
-            (mf.col_lower - x, mf.col_lower, "lower"),
-        ):
-            scale = tol * np.maximum(1.0, np.abs(np.where(np.isfinite(bound), bound, 0.0)))
-            for j in np.flatnonzero(arr > scale):
-                out.append((f"{word} bound of {self._col_names[j]}", float(arr[j]), float(arr[j])))
-        frac = np.abs(x - np.round(x))
+            over, under = x - mf.col_upper, mf.col_lower - x
+        for arr, word in ((over, "upper"), (under, "lower")):
+            for j in np.flatnonzero((arr > tol) | nonfinite):
+                amount = float(arr[j]) if np.isfinite(arr[j]) else np.inf
+                out.append((f"{word} bound of {self._col_names[j]}", amount))
+        frac = fractionality(x)
         for j in np.flatnonzero((mf.integrality == 1) & (frac > int_tol)):
-            out.append((f"integrality of {self._col_names[j]}", float(frac[j]), float(frac[j])))
-        out.sort(key=lambda t: -t[2])
-        return [(what, amount) for what, amount, _ in out]
+            out.append((f"integrality of {self._col_names[j]}", float(frac[j])))
+        out.sort(key=lambda t: -t[1])
+        return out
 
     def check(
-        self, x: Sequence[float] | np.ndarray, tol: float = 1e-6, int_tol: float = 1e-6
+        self, x: Sequence[float] | np.ndarray, tol: float = FEAS_TOL, int_tol: float = INT_TOL
     ) -> None:
-        """Raise :class:`SolutionViolationError` naming the worst violation at ``x``, if any."""
+        """Raise :class:`SolutionViolationError` naming the worst violation at ``x``, if any
+        (the rule of :meth:`violations`)."""
         bad = self.violations(x, tol, int_tol)
         if bad:
             what, amount = bad[0]

@@ -8,39 +8,63 @@ solve --oracle``). ``mip_rel_gap`` defaults to 0 here: scipy's own default,
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import math
 import os
 import sys
 import time
 from collections.abc import Iterator
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+import scipy.sparse as sp
 from scipy.optimize import Bounds, LinearConstraint, milp
 
-from .errors import ModelError
+from .errors import ModelError, SolverError
 from .model import Model
 from .result import SolveResult, relative_gap
 
 
-@contextlib.contextmanager
-def _stdout_to_stderr() -> Iterator[None]:
-    """Send what HiGHS's C++ code prints on file descriptor 1 to stderr meanwhile.
-
-    scipy's HiGHS MIP sometimes prints a line ("HighsMipSolverData::...") to the
-    process's stdout, which would corrupt a ``--json`` answer printed there.
-    """
+def _flush_c_stdio() -> None:
+    """Flush the C library's stdio buffers (HiGHS prints through them; a buffered line
+    flushed after file descriptor 1 is restored would land on the real stdout)."""
     try:
-        fd = sys.stdout.fileno()
-    except (AttributeError, OSError, ValueError):  # no real stdout (e.g. captured)
+        ctypes.CDLL(None).fflush(None)
+    except (OSError, AttributeError, TypeError):  # no C library to call (not POSIX)
+        pass
+
+
+@contextlib.contextmanager
+def solver_output_to_stderr() -> Iterator[None]:
+    """Send what a solver's C or C++ code prints on file descriptor 1 to fd 2 meanwhile.
+
+    scipy's HiGHS MIP sometimes prints a line (``HighsMipSolverData::...``) to the
+    process's stdout, which would corrupt a ``--json`` answer printed there. The
+    redirection is of file descriptor 1 itself, whatever ``sys.stdout`` is at the moment
+    (``python -m milp`` points ``sys.stdout`` at stderr while it solves, so
+    ``sys.stdout.fileno()`` would name the wrong descriptor), and the C library's buffers
+    are flushed before it is undone.
+    """
+    for stream in (sys.stdout, sys.__stdout__):
+        with contextlib.suppress(AttributeError, OSError, ValueError):
+            stream.flush()
+    _flush_c_stdio()
+    try:
+        saved = os.dup(1)
+    except OSError:  # no file descriptor 1 at all: nothing can reach it
         yield
         return
-    sys.stdout.flush()
-    saved = os.dup(fd)
     try:
-        os.dup2(sys.stderr.fileno(), fd)
+        try:
+            os.dup2(2, 1)
+        except OSError:  # no stderr either: discard
+            with open(os.devnull, "w") as devnull:
+                os.dup2(devnull.fileno(), 1)
         yield
     finally:
-        os.dup2(saved, fd)
+        _flush_c_stdio()
+        os.dup2(saved, 1)
         os.close(saved)
 
 
@@ -94,7 +118,7 @@ def solve(
         if limit is not None:
             options["time_limit"] = max(float(limit), 1e-3)
         constraints = [LinearConstraint(mf.A, mf.row_lower, mf.row_upper)] if mf.m else []
-        with _stdout_to_stderr():
+        with solver_output_to_stderr():
             return milp(
                 cost,
                 integrality=mf.integrality,
@@ -154,3 +178,274 @@ def solve(
     if check and x is not None:
         model.check(x)
     return result
+
+
+# -- an independent referee: highspy called directly ----------------------------------
+
+
+def highspy_available() -> bool:
+    """Whether the ``highspy`` package (the ``dev`` extra) can be imported."""
+    try:
+        import highspy  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def solve_highspy(model: Model, *, time_limit: float | None = None) -> SolveResult:
+    """Solve a MILP with ``highspy``'s MIP solver called directly, ``mip_rel_gap = 0``.
+
+    An answer independent of :func:`solve` (scipy's wrapper, its options and its status
+    mapping) and of :mod:`milp.bnb`, for settling a disagreement between the two
+    (:func:`settle`). The point is not checked here (``settle`` checks every point);
+    what its check finds is in ``stats["violations"]``. "Unbounded or infeasible" is
+    settled as in :func:`solve`, by a feasibility solve.
+
+    Raises
+    ------
+    milp.errors.SolverError
+        When ``highspy`` is not installed.
+    milp.errors.ModelError
+        For a quadratic objective.
+    """
+    try:
+        import highspy
+    except ImportError as exc:
+        raise SolverError("the highspy referee needs the highspy package") from exc
+    if model.is_quadratic:
+        raise ModelError("the highspy referee solves linear objectives only")
+    start = time.perf_counter()
+    mf = model.matrix()
+    c, c0, _ = mf.minimization()
+    sign = -1.0 if mf.maximize else 1.0
+    ms = highspy.HighsModelStatus
+
+    def run(cost: np.ndarray, limit: float | None) -> tuple[Any, Any]:
+        with solver_output_to_stderr():
+            h = highspy.Highs()
+            h.setOptionValue("output_flag", False)
+            h.setOptionValue("mip_rel_gap", 0.0)
+            if limit is not None:
+                h.setOptionValue("time_limit", max(float(limit), 1e-3))
+            lp = highspy.HighsLp()
+            lp.num_col_, lp.num_row_ = mf.n, mf.m
+            lp.col_cost_ = np.asarray(cost, dtype=float)
+            lp.col_lower_ = np.asarray(mf.col_lower, dtype=float)
+            lp.col_upper_ = np.asarray(mf.col_upper, dtype=float)
+            lp.row_lower_ = np.asarray(mf.row_lower, dtype=float)
+            lp.row_upper_ = np.asarray(mf.row_upper, dtype=float)
+            csc = sp.csc_matrix(mf.A)
+            csc.sort_indices()
+            lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
+            lp.a_matrix_.start_ = csc.indptr.astype(np.int32)
+            lp.a_matrix_.index_ = csc.indices.astype(np.int32)
+            lp.a_matrix_.value_ = csc.data.astype(float)
+            lp.integrality_ = [
+                highspy.HighsVarType.kInteger if k else highspy.HighsVarType.kContinuous
+                for k in mf.integrality
+            ]
+            if h.passModel(lp) == highspy.HighsStatus.kError:
+                raise SolverError("highspy refused the model (passModel returned an error)")
+            h.run()
+        return h, h.getModelStatus()
+
+    h, status_code = run(c, time_limit)
+    info = h.getInfo()
+    nodes = int(getattr(info, "mip_node_count", 0) or 0)
+    names = {ms.kOptimal: "optimal", ms.kInfeasible: "infeasible", ms.kTimeLimit: "time_limit",
+             ms.kUnbounded: "unbounded"}
+    status = names.get(status_code, "error")
+    message = f"highspy: {h.modelStatusToString(status_code)}"
+    has_point = int(getattr(info, "primal_solution_status", 0) or 0) == 2  # kSolutionStatusFeasible
+    x = np.asarray(h.getSolution().col_value, dtype=float) if has_point else None
+    value = float(info.objective_function_value) if has_point else math.nan
+    dual = float(getattr(info, "mip_dual_bound", math.nan))
+    if status_code in (ms.kUnbounded, ms.kUnboundedOrInfeasible):
+        left = None if time_limit is None else time_limit - (time.perf_counter() - start)
+        feas, feas_status = run(np.zeros(mf.n), left)
+        nodes += int(getattr(feas.getInfo(), "mip_node_count", 0) or 0)
+        if feas_status == ms.kOptimal:
+            status = "unbounded"
+            x = np.asarray(feas.getSolution().col_value, dtype=float)
+            message += "; a feasible point exists, so the problem is unbounded"
+        elif feas_status == ms.kInfeasible:
+            status, x = "infeasible", None
+            message += "; no feasible point exists"
+        else:
+            status = "time_limit" if feas_status == ms.kTimeLimit else "error"
+    if status == "unbounded":
+        objective = bound = sign * -math.inf
+    elif status == "infeasible":
+        objective, bound, x = math.nan, sign * math.inf, None
+    else:
+        objective = sign * (value + c0) if x is not None else math.nan
+        bound = sign * (dual + c0) if math.isfinite(dual) else math.nan
+    stats: dict[str, Any] = {}
+    if x is not None:
+        stats["violations"] = model.violations(x)
+    return SolveResult(
+        status=status, x=x, objective=objective, bound=bound,
+        gap=relative_gap(objective, bound) if x is not None else math.inf, nodes=nodes,
+        lp_solves=0, seconds=time.perf_counter() - start, message=message, solver="highspy",
+        stats=stats,
+    )
+
+
+# -- settling a disagreement ----------------------------------------------------------------
+
+#: Statuses that claim something about the model (the others say a search stopped).
+VERDICTS = ("optimal", "infeasible", "unbounded")
+
+
+@dataclass
+class Settlement:
+    """How two (or more) solvers' answers on one model compare, and who is right.
+
+    Attributes
+    ----------
+    agree : bool
+        Every answer gives the same verdict (status, and objective within the tolerance).
+    right, wrong : list of str
+        The answers (by name) the checks confirm, and those they refute. Both empty when
+        the answers agree, or when nothing settles the disagreement.
+    reasons : list of str
+        One line per finding (a point's row check, a better checked point, the referee).
+    referee : SolveResult or None
+        The independent highspy solve, when one was run.
+    """
+
+    agree: bool
+    right: list[str] = field(default_factory=list)
+    wrong: list[str] = field(default_factory=list)
+    reasons: list[str] = field(default_factory=list)
+    referee: SolveResult | None = None
+
+    @property
+    def settled(self) -> bool:
+        """Whether the answers agree or the checks name a right one."""
+        return self.agree or bool(self.right)
+
+    def describe(self) -> str:
+        """One line for a person: agreement, or who is right and why."""
+        if self.agree:
+            return "the answers agree"
+        head = (f"{' and '.join(self.right)} right, {' and '.join(self.wrong) or 'none'} wrong"
+                if self.right else
+                f"undecided{' (' + ' and '.join(self.wrong) + ' wrong)' if self.wrong else ''}")
+        return f"{head}: " + "; ".join(self.reasons)
+
+    def to_json(self) -> dict[str, Any]:
+        """A JSON-ready dict (the referee as :meth:`SolveResult.to_json`, without x)."""
+        ref = None
+        if self.referee is not None:
+            ref = self.referee.to_json()
+            ref.pop("x")
+        return {"agree": self.agree, "right": self.right, "wrong": self.wrong,
+                "reasons": self.reasons, "referee": ref, "summary": self.describe()}
+
+
+def _claim(r: SolveResult) -> str:
+    if r.status == "optimal":
+        return f"optimal {r.objective:.10g}"
+    return r.status
+
+
+def settle(
+    model: Model,
+    answers: dict[str, SolveResult],
+    *,
+    rel_tol: float = 1e-6,
+    referee: bool = True,
+    time_limit: float | None = None,
+) -> Settlement:
+    """Compare solvers' answers on ``model``; on a disagreement, find out who is right.
+
+    The oracle is not ground truth. A disagreement (different verdicts, or optimal
+    objectives more than ``rel_tol · max(1, |objective|)`` apart) is settled by exact
+    checks, strongest first:
+
+    1. every point is checked against the model's rows, bounds and integrality
+       (:meth:`milp.model.Model.violations`, the absolute rule of :mod:`milp.feasibility`);
+       an "optimal" answer whose point fails is wrong;
+    2. a point that passes is attainable: it refutes an "infeasible" answer, and an
+       "optimal" answer whose objective it beats by more than the tolerance;
+    3. with ``referee`` and ``highspy`` installed, an independent solve
+       (:func:`solve_highspy`, its point held to the same checks) confirms the answers that
+       match its verdict and refutes those that do not.
+
+    Parameters
+    ----------
+    model : Model
+    answers : dict of str to SolveResult
+        The answers by name (``{"bnb": ..., "oracle": ...}``).
+    rel_tol : float
+        How far apart two optimal objectives may be and still agree.
+    referee : bool
+        Run the highspy referee on a disagreement (when highspy is installed).
+    time_limit : float, optional
+        Seconds for the referee.
+    """
+    sense = -1.0 if model.matrix().maximize else 1.0  # a smaller sense·value is better
+
+    def close(a: float, b: float) -> bool:
+        return abs(a - b) <= rel_tol * max(1.0, abs(a), abs(b))
+
+    def same(a: SolveResult, b: SolveResult) -> bool:
+        if a.status != b.status:
+            return False
+        return a.status != "optimal" or close(a.objective, b.objective)
+
+    results = list(answers.values())
+    if all(r.status in VERDICTS for r in results) and all(same(results[0], r) for r in results):
+        return Settlement(True)
+    out = Settlement(False)
+    out.reasons.append(", ".join(f"{name} {_claim(r)}" for name, r in answers.items()))
+    pool = dict(answers)
+    if referee and highspy_available() and not model.is_quadratic:
+        out.referee = pool["highspy (referee)"] = solve_highspy(model, time_limit=time_limit)
+    # 1. every point's own row check; the attainable values of those that pass.
+    valid: dict[str, float] = {}
+    refuted: dict[str, str] = {}
+    for name, r in pool.items():
+        if r.x is None:
+            continue
+        bad = model.violations(r.x)
+        if bad:
+            what, amount = bad[0]
+            if r.status in ("optimal", "unbounded"):
+                refuted[name] = f"{name}'s point violates {what} by {amount:.3g}"
+            continue
+        valid[name] = model.objective_value(r.x)
+    best_name = min(valid, key=lambda k: sense * valid[k]) if valid else None
+    # 2. what the checked points refute.
+    for name, r in pool.items():
+        if name in refuted or r.status not in VERDICTS or best_name is None:
+            continue
+        best = valid[best_name]
+        if r.status == "infeasible":
+            refuted[name] = f"{best_name}'s point holds every row (objective {best:.10g})"
+        elif (r.status == "optimal" and sense * (r.objective - best) > 0
+              and not close(r.objective, best)):
+            refuted[name] = (f"{best_name}'s checked point has objective {best:.10g}, better "
+                             f"than {name}'s optimum {r.objective:.10g}")
+    out.reasons.extend(refuted.values())
+    # 3. the referee, if it stands.
+    ref = out.referee
+    ref_name = "highspy (referee)"
+    ref_stands = ref is not None and ref.status in VERDICTS and ref_name not in refuted
+    for name, r in answers.items():
+        if name in refuted:
+            out.wrong.append(name)
+        elif ref_stands and r.status in VERDICTS:
+            (out.right if same(r, ref) else out.wrong).append(name)
+    if ref_stands:
+        out.reasons.append(f"the referee (highspy, called directly) says {_claim(ref)}")
+    elif ref is not None:
+        why = refuted.get(ref_name) or ref.status
+        out.reasons.append(f"the referee (highspy) settles nothing: {why}")
+    if not out.right and out.wrong:
+        # Without a referee that stands, an answer the checks do not refute, while they
+        # refute the others, is the right one (e.g. the better of two checked optima).
+        out.right = [name for name, r in answers.items()
+                     if name not in out.wrong and r.status in VERDICTS]
+    return out

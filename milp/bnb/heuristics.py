@@ -1,7 +1,8 @@
 """Primal heuristics: simple rounding, fix-and-solve, and fractional diving.
 
-Each returns a candidate point or None; the search checks every candidate
-against the rows and bounds before it becomes the incumbent.
+Each returns a point that passes :meth:`milp.bnb.problem.Problem.feasible` (the
+model's rows and bounds within the absolute tolerance of :mod:`milp.feasibility`, integer
+columns rounded), or None.
 """
 
 from __future__ import annotations
@@ -58,16 +59,20 @@ class Heuristics:
         y[self.p.int_idx] = np.round(y[self.p.int_idx]) + 0.0  # no -0.0
         return y
 
+    def checked(self, y: np.ndarray) -> np.ndarray | None:
+        """y if it is a point of the model (:meth:`Problem.feasible`), else None."""
+        return y if self.p.feasible(y, self.feas_tol, self.int_tol) else None
+
     def rounding(self, x: np.ndarray) -> HeuristicResult:
         """Simple rounding of the relaxation point (no LP)."""
         y = self.rounded(x)
-        return HeuristicResult(y if self.p.feasible(y, self.feas_tol) else None, 0, "rounding")
+        return HeuristicResult(self.checked(y), 0, "rounding")
 
     def fix_and_solve(self, x: np.ndarray, time_limit: float | None) -> HeuristicResult:
         """Fix the integer columns at x's rounded values and solve for the continuous ones."""
         y = self.rounded(x)
         if not self.has_continuous:
-            return HeuristicResult(y if self.p.feasible(y, self.feas_tol) else None, 0, "fix")
+            return HeuristicResult(self.checked(y), 0, "fix")
         lo, hi = self.p.lower.copy(), self.p.upper.copy()
         lo[self.p.int_idx] = y[self.p.int_idx]
         hi[self.p.int_idx] = y[self.p.int_idx]
@@ -75,14 +80,14 @@ class Heuristics:
         if r.status != "optimal":
             return HeuristicResult(None, 1, "fix")
         z = self.rounded(r.x)
-        if self.p.feasible(z, self.feas_tol):
+        if self.checked(z) is not None:
             return HeuristicResult(z, 1, "fix")
         # Feasible to HiGHS's scaled tolerance but not to the model's: once more, strictly.
         r = self.relax.solve_lp(lo, hi, time_limit=time_limit, strict=True)
         if r.status != "optimal":
             return HeuristicResult(None, 2, "fix")
         z = self.rounded(r.x)
-        return HeuristicResult(z if self.p.feasible(z, self.feas_tol) else None, 2, "fix")
+        return HeuristicResult(self.checked(z), 2, "fix")
 
     def dive(
         self,
@@ -118,7 +123,7 @@ class Heuristics:
             group = self._undecided_group(cur, hi)
             if group is None and not frac.any():
                 y = self.rounded(cur)
-                if self.p.feasible(y, self.feas_tol):
+                if self.checked(y) is not None:
                     return self._done(y, spent)
                 fs = self.fix_and_solve(cur, time_left())
                 return self._done(fs.x, spent + fs.lp_solves)

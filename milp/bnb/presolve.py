@@ -5,6 +5,18 @@ the feasibility tolerance), so the optimum, an infeasibility verdict and the tie
 solution pool collects are all unchanged. There is no dual argument (nothing is fixed
 because the objective would prefer it).
 
+0. **Integer rows.** A row whose columns are all integer and whose coefficients are
+   integers, or become integers when multiplied by a small scale ``s`` (the least common
+   multiple of their denominators, up to :data:`MAX_DENOMINATOR` each and
+   :data:`MAX_ROW_SCALE` in all), has an activity that moves in steps of ``g/s`` at
+   integer points, ``g`` the gcd of the scaled coefficients. Its bounds are rounded to
+   that lattice: ``hi ← (g/s)·⌊(hi + tol)·s/g⌋``, ``lo ← (g/s)·⌈(lo − tol)·s/g⌉``, with
+   ``tol`` the absolute feasibility tolerance, so that no integer point meeting the row
+   within the tolerance is lost. Bounds that cross prove the model infeasible: an equality
+   ``2x + 2y = 3000001`` has no integer solution, whatever the columns' bounds, and no
+   branching would ever show it. The step runs again on the reduced problem after step 3
+   (fixed columns leave rows of integer columns behind, with new gcds), and for quadratic
+   objectives too (it changes row bounds only).
 1. **Propagation.** Activity-based bound tightening over every row from the root
    bounds (:class:`milp.bnb.propagate.Propagator`).
 2. **One-hot probing.** For each one-hot group ``Σ_{i∈G} δ_i = 1`` of at most
@@ -27,13 +39,15 @@ hands the LP no bound computed by floating-point sums on a continuous column (se
 :mod:`milp.bnb.propagate` on why). The tightened integer bounds become the reduced
 problem's own bounds: a row dropped may rely on them.
 
-A quadratic objective is not presolved.
+Steps 1–3 leave a quadratic objective alone.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
+from fractions import Fraction
 
 import numpy as np
 import scipy.sparse as sp
@@ -45,8 +59,19 @@ from .propagate import Propagator
 #: One-hot groups of at most this many members are probed (one propagation per member).
 PROBE_GROUP_MAX = 16
 #: A row is redundant when its activity range lies within its bounds widened by this
-#: share of ``max(1, |bound|)`` (far below the feasibility tolerance it is checked with).
+#: share of ``max(1, |bound|)``, and by no more than :data:`REDUNDANCY_SHARE` of the
+#: (absolute) feasibility tolerance: a point of the reduced problem then meets every row
+#: dropped within the tolerance the model checks it with.
 REDUNDANCY_TOL = 1e-9
+#: See :data:`REDUNDANCY_TOL`.
+REDUNDANCY_SHARE = 0.1
+#: Step 0 scales a row's coefficients to integers with denominators up to this one...
+MAX_DENOMINATOR = 1000
+#: ... and a scale (their least common multiple) up to this one.
+MAX_ROW_SCALE = 10**6
+#: Step 0 leaves alone a row whose scaled coefficients or bounds reach this magnitude
+#: (beyond it a float no longer holds every integer).
+EXACT_INTEGER_LIMIT = 2.0**52
 
 
 @dataclass
@@ -65,6 +90,11 @@ class Presolved:
         A point of the original's length holding the removed columns' values.
     probing_fixings : int
         Integer columns fixed by step 2 beyond what step 1 fixed.
+    integer_rows_tightened : int
+        Row bounds step 0 moved (an equality counts once per side).
+    infeasible : str
+        Empty, or why the model has no integer point (step 0's proof; the problem is then
+        the unreduced one, and nothing is left to search).
     """
 
     problem: Problem
@@ -72,6 +102,8 @@ class Presolved:
     rows: np.ndarray
     x_fixed: np.ndarray
     probing_fixings: int
+    integer_rows_tightened: int = 0
+    infeasible: str = ""
 
     def expand(self, x: np.ndarray | None) -> np.ndarray | None:
         """A point of the reduced problem as a point of the original."""
@@ -87,17 +119,141 @@ class Presolved:
             "presolve_removed_columns": original.n - self.columns.size,
             "presolve_removed_rows": original.data.m - self.rows.size,
             "presolve_probing_fixings": self.probing_fixings,
+            "presolve_integer_rows_tightened": self.integer_rows_tightened,
         }
 
 
 def presolve(problem: Problem, feas_tol: float) -> Presolved | None:
     """Reduce ``problem`` (steps in the module docstring).
 
-    Returns None when there is nothing to remove, when the objective is quadratic, when
-    propagation proves the root infeasible (the search then proves it as before) or when
-    no column or no row would be left.
+    Returns None when there is nothing to do: no row bound to round (step 0) and nothing
+    to remove, or steps 1–3 give up (a quadratic objective, propagation proves the root
+    infeasible, the search then proves it as before, or no column or no row would be left).
+    A result whose ``infeasible`` is set proves the model has no integer point.
     """
-    if problem.is_quadratic or problem.n == 0 or problem.data.m == 0:
+    if problem.n == 0 or problem.data.m == 0:
+        return None
+    rounded = integer_rows(problem, feas_tol)
+    if rounded.infeasible:
+        return _identity(problem, rounded.tightened, rounded.infeasible)
+    if rounded.tightened:
+        problem = _with_row_bounds(problem, rounded.lower, rounded.upper)
+    reduced = _reduce(problem, feas_tol)
+    if reduced is None:
+        return _identity(problem, rounded.tightened) if rounded.tightened else None
+    again = integer_rows(reduced.problem, feas_tol, reduced.rows)
+    reduced.integer_rows_tightened = rounded.tightened + again.tightened
+    if again.infeasible:
+        return _identity(problem, reduced.integer_rows_tightened, again.infeasible)
+    if again.tightened:
+        reduced.problem = _with_row_bounds(reduced.problem, again.lower, again.upper)
+    return reduced
+
+
+@dataclass
+class RoundedRows:
+    """Step 0's outcome: the rows' new bounds, how many moved, and a proof of infeasibility."""
+
+    lower: np.ndarray
+    upper: np.ndarray
+    tightened: int
+    infeasible: str
+
+
+def integer_rows(
+    problem: Problem, feas_tol: float, original_rows: np.ndarray | None = None
+) -> RoundedRows:
+    """Step 0: the bounds of the rows of integer columns rounded to their activity's lattice.
+
+    Only the model's own rows (:attr:`Problem.model_rows`) are read. ``original_rows``
+    maps the problem's rows to the model's (for the message naming an infeasible row).
+    """
+    d = problem.data
+    A = d.A.tocsr()
+    m = d.m if problem.model_rows is None else problem.model_rows
+    lower, upper = d.row_lower.copy(), d.row_upper.copy()
+    is_int = np.zeros(problem.n, dtype=bool)
+    is_int[problem.int_idx] = True
+    lengths = np.diff(A.indptr)[:m]
+    row_of = np.repeat(np.arange(m), lengths)
+    nz = A.indptr[m]
+    continuous = np.bincount(row_of, ~is_int[A.indices[:nz]], m) > 0
+    finite = np.isfinite(lower[:m]) | np.isfinite(upper[:m])
+    candidates = np.flatnonzero(~continuous & (lengths > 0) & finite)
+    if not candidates.size:
+        return RoundedRows(lower, upper, 0, "")
+    tightened = 0
+    bad = -1
+    for i in candidates:
+        s, e = A.indptr[i], A.indptr[i + 1]
+        scale = _integer_scale(A.data[s:e])
+        if scale is None:
+            continue
+        scaled = np.rint(A.data[s:e] * scale)
+        g = float(np.gcd.reduce(np.abs(scaled).astype(np.int64)))
+        lo, hi = lower[i], upper[i]
+        new_lo, new_hi = lo, hi
+        # k·g/s, not k·(g/s): for s = 1 the lattice points are exact.
+        if math.isfinite(hi) and abs(hi * scale) < EXACT_INTEGER_LIMIT:
+            new_hi = min(hi, math.floor((hi + feas_tol) * scale / g) * g / scale)
+        if math.isfinite(lo) and abs(lo * scale) < EXACT_INTEGER_LIMIT:
+            new_lo = max(lo, math.ceil((lo - feas_tol) * scale / g) * g / scale)
+        tightened += int(new_hi < hi) + int(new_lo > lo)
+        lower[i], upper[i] = new_lo, new_hi
+        if new_lo > new_hi:
+            bad = int(i)
+            break
+    if bad < 0:
+        return RoundedRows(lower, upper, tightened, "")
+    names = problem.model.matrix().row_names
+    label = names[bad if original_rows is None else int(original_rows[bad])]
+    lo, hi = d.row_lower[bad], d.row_upper[bad]
+    step = f"{g:g}" if scale == 1 else f"{g:g}/{scale}"
+    where = (f"its right-hand side {lo:.17g} is not one" if lo == hi
+             else f"none lies in [{lo:.17g}, {hi:.17g}]")
+    after = " once the presolve fixed some of its columns" if original_rows is not None else ""
+    reason = (
+        f"row {label}: its columns are integer and its coefficients multiples of {step}"
+        f"{after}, so at an integer point its activity is a multiple of {step}; {where} "
+        f"(within {feas_tol:g})"
+    )
+    return RoundedRows(lower, upper, tightened, reason)
+
+
+def _integer_scale(coefficients: np.ndarray) -> int | None:
+    """The least s > 0 that makes every coefficient an integer (to 1e-9 relative), or None
+    if it would exceed the limits of step 0."""
+    if np.all(coefficients == np.rint(coefficients)):
+        scale = 1
+    else:
+        scale = 1
+        for v in coefficients.tolist():
+            scale = math.lcm(scale, Fraction(v).limit_denominator(MAX_DENOMINATOR).denominator)
+            if scale > MAX_ROW_SCALE:
+                return None
+    scaled = coefficients * scale
+    if np.any(np.abs(scaled) >= EXACT_INTEGER_LIMIT):
+        return None
+    if scale > 1 and np.any(np.abs(scaled - np.rint(scaled)) > 1e-9 * np.abs(scaled)):
+        return None
+    return scale
+
+
+def _with_row_bounds(problem: Problem, lower: np.ndarray, upper: np.ndarray) -> Problem:
+    """``problem`` with other row bounds (the same rows, columns and objective)."""
+    data = dataclasses.replace(problem.data, row_lower=lower, row_upper=upper)
+    return dataclasses.replace(problem, data=data)
+
+
+def _identity(problem: Problem, tightened: int, infeasible: str = "") -> Presolved:
+    """A Presolved that removes nothing (row bounds rounded, or a proof of infeasibility)."""
+    return Presolved(problem, np.arange(problem.n), np.arange(problem.data.m),
+                     np.zeros(problem.n), 0, tightened, infeasible)
+
+
+def _reduce(problem: Problem, feas_tol: float) -> Presolved | None:
+    """Steps 1–3; None when they remove nothing or give up (see :func:`presolve`)."""
+    if problem.is_quadratic:
         return None
     propagator = Propagator(problem, feas_tol)
     root = propagator.run(problem.lower, problem.upper)
@@ -130,7 +286,8 @@ def presolve(problem: Problem, feas_tol: float) -> Presolved | None:
 
     data = problem.data
     A = data.A.tocsr()
-    keep_rows = ~_redundant(A, data.row_lower, data.row_upper, new_lo, new_hi)
+    keep_rows = ~_redundant(A, data.row_lower, data.row_upper, new_lo, new_hi,
+                            REDUNDANCY_SHARE * feas_tol)
     keep_cols = ~fixed
     if not keep_cols.any() or not keep_rows.any():
         return None
@@ -183,7 +340,7 @@ def presolve(problem: Problem, feas_tol: float) -> Presolved | None:
         model_upper=model_upper,
         priority=None if problem.priority is None else problem.priority[columns],
         propagated_rows=None,
-        row_scale=_scale_of(problem, rows),
+        model_rows=rows.size,
         structures=[_remapped(st, new_index) for st in problem.structures],
     )
     return Presolved(reduced_problem, columns, rows, x_fixed, probing_fixings)
@@ -227,14 +384,17 @@ def _probe_one_hot(
 
 def _redundant(
     A: sp.csr_matrix, row_lower: np.ndarray, row_upper: np.ndarray,
-    lo: np.ndarray, hi: np.ndarray,
+    lo: np.ndarray, hi: np.ndarray, max_slack: float,
 ) -> np.ndarray:
-    """Rows whose least and greatest activity over the box lie within their bounds."""
+    """Rows whose least and greatest activity over the box lie within their bounds (widened
+    by ``REDUNDANCY_TOL · max(1, |bound|)``, at most ``max_slack``)."""
     least = _extreme_activity(A, lo, hi, least=True)
     most = _extreme_activity(A, lo, hi, least=False)
 
     def slack(bound: np.ndarray) -> np.ndarray:
-        return REDUNDANCY_TOL * np.maximum(1.0, np.abs(np.where(np.isfinite(bound), bound, 0.0)))
+        relative = REDUNDANCY_TOL * np.maximum(
+            1.0, np.abs(np.where(np.isfinite(bound), bound, 0.0)))
+        return np.minimum(relative, max_slack)
 
     with np.errstate(invalid="ignore"):
         return (most <= row_upper + slack(row_upper)) & (least >= row_lower - slack(row_lower))
@@ -256,17 +416,6 @@ def _extreme_activity(
     unbounded = np.bincount(rows, infinite, A.shape[0]) > 0
     total[unbounded] = -np.inf if least else np.inf
     return total
-
-
-def _scale_of(problem: Problem, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The kept rows' unshifted bounds, for their tolerance (see Problem.row_scale)."""
-    if problem.row_scale is not None:
-        k = problem.row_scale[0].size
-        lower = np.concatenate([problem.row_scale[0], problem.data.row_lower[k:]])
-        upper = np.concatenate([problem.row_scale[1], problem.data.row_upper[k:]])
-    else:
-        lower, upper = problem.data.row_lower, problem.data.row_upper
-    return lower[rows].copy(), upper[rows].copy()
 
 
 def _remapped(structure: dict, new_index: np.ndarray) -> dict:

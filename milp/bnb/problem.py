@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
+from ..feasibility import INT_TOL, is_feasible
 from ..model import Model
 from ..relax import LPData
 
@@ -63,12 +64,11 @@ class Problem:
     propagated_rows: int | None = None
     """Bound propagation reads only the first this many rows (None: all). The root's GMI
     cuts come after them: dense rows that cost propagation much and rarely tighten a bound."""
-    row_scale: tuple[np.ndarray, np.ndarray] | None = None
-    """Row bounds whose magnitudes set the rows' tolerance in :meth:`feasible`, for the
-    first rows (None: the rows' own bounds). The presolve shifts a row's bounds by its
-    fixed columns' activity; the model measures a violation against the unshifted bound
-    (``tol · max(1, |bound|)``), and so must the search, or it rejects points the model
-    accepts."""
+    model_rows: int | None = None
+    """The first this many rows are the model's own (after the presolve, what is left of
+    them); :meth:`feasible` checks those only. Rows beyond are the root's cuts: an integer
+    point of the model meets them by construction, and numerical trouble in a cut must
+    not reject a point the model accepts. None: every row."""
     structures: list[dict] = field(default_factory=list)
     """The model's structures (:meth:`milp.model.Model.add_structure`) in this problem's
     column indices. After the presolve (:mod:`milp.bnb.presolve`) a column it removed reads
@@ -95,16 +95,15 @@ class Problem:
             v += float(x @ (self.data.Q @ x))
         return v
 
-    def feasible(self, x: np.ndarray, tol: float) -> bool:
-        """Whether x meets every row and the model's own column bounds (integrality aside)."""
+    def feasible(self, x: np.ndarray, tol: float, int_tol: float = INT_TOL) -> bool:
+        """Whether x is a point of the model: its rows and column bounds hold within ``tol``
+        and its integer columns are integral within ``int_tol`` (the rule of
+        :mod:`milp.feasibility`, absolute). Every incumbent the search accepts passes here."""
         d = self.data
-        scale_lower, scale_upper = d.row_lower, d.row_upper
-        if self.row_scale is not None:
-            k = self.row_scale[0].size
-            scale_lower = np.concatenate([self.row_scale[0], d.row_lower[k:]])
-            scale_upper = np.concatenate([self.row_scale[1], d.row_upper[k:]])
-        return _feasible(d.A, d.row_lower, d.row_upper, self.model_lower, self.model_upper, x,
-                         tol, (scale_lower, scale_upper))
+        k = d.m if self.model_rows is None else self.model_rows
+        A = d.A if k == d.m else d.A[:k]
+        return is_feasible(A, d.row_lower[:k], d.row_upper[:k], self.model_lower,
+                           self.model_upper, x, tol, self.int_idx, int_tol)
 
     def round_bound(self, bound: float) -> float:
         """A node bound, rounded up to the next integer when the objective is integral.
@@ -134,7 +133,7 @@ class Problem:
             self.model_lower,
             self.model_upper,
             self.priority,
-            row_scale=self.row_scale,
+            model_rows=self.model_rows,
             structures=self.structures,
         )
 
@@ -178,6 +177,7 @@ def build_problem(model: Model, int_tol: float) -> Problem:
         mf.col_lower,
         mf.col_upper,
         mf.priority,
+        model_rows=mf.m,
         structures=list(getattr(model, "structures", [])),
     )
 
@@ -202,31 +202,3 @@ def find_one_hot_groups(
         if cols.size >= 2 and np.all(A.data[s:e] == 1.0) and np.all(binary[cols]):
             groups.append(OneHotGroup(int(i), row_names[i], np.sort(cols).astype(np.int64)))
     return groups
-
-
-def _feasible(
-    A: sp.csr_matrix,
-    row_lower: np.ndarray,
-    row_upper: np.ndarray,
-    col_lower: np.ndarray,
-    col_upper: np.ndarray,
-    x: np.ndarray,
-    tol: float,
-    row_scale: tuple[np.ndarray, np.ndarray] | None = None,
-) -> bool:
-    """Rows and bounds hold at x, measured as :meth:`milp.model.Model.violations` does
-    (``row_scale``: the (lower, upper) bounds whose magnitudes scale the rows' tolerance,
-    the rows' own by default)."""
-    ax = A @ x
-    scale_lower, scale_upper = (row_lower, row_upper) if row_scale is None else row_scale
-    for over, bound in (
-        (ax - row_upper, scale_upper),
-        (row_lower - ax, scale_lower),
-        (x - col_upper, col_upper),
-        (col_lower - x, col_lower),
-    ):
-        with np.errstate(invalid="ignore"):
-            scale = tol * np.maximum(1.0, np.abs(np.where(np.isfinite(bound), bound, 0.0)))
-            if np.any(over > scale):
-                return False
-    return True

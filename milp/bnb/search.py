@@ -197,8 +197,17 @@ class Search:
     # -- incumbents -------------------------------------------------------------------
 
     def offer(self, x: np.ndarray | None, node: Node, source: str) -> bool:
-        """Make x (already checked feasible by the caller) the incumbent if it is better."""
+        """Make x the incumbent if it is a point of the model and better.
+
+        The one gate of every incumbent (heuristics, integral leaves, the pool): x must pass
+        :meth:`Problem.feasible`, the absolute rule of :mod:`milp.feasibility`. The
+        heuristics check their points already (to try another); a point that fails here
+        anyway is counted in ``rejected_points`` and dropped.
+        """
         if x is None:
+            return False
+        if not self.p.feasible(x, self.o.feas_tol, self.o.int_tol):
+            self.stats["rejected_points"] += 1
             return False
         value = self.p.objective(x)
         if self.o.pool_rel_tol is not None:
@@ -225,7 +234,7 @@ class Search:
             return fs
         # Integral within int_tol and feasible as the relaxation left it?
         y = np.clip(x, self.p.model_lower, self.p.model_upper)
-        return HeuristicResult(y if self.p.feasible(y, self.o.feas_tol) else None, 0, "integer")
+        return HeuristicResult(self.heur.checked(y), 0, "integer")
 
     def _run_heuristics(
         self, node: Node, rel: Relaxed, lower: np.ndarray, upper: np.ndarray

@@ -12,7 +12,7 @@ from ..relax import LPRelaxation, QPRelaxation, make_lp_backend
 from ..result import SolveResult, relative_gap
 from .cuts import SecantCuts, add_root_cuts
 from .options import BnbOptions, option_names
-from .presolve import presolve
+from .presolve import Presolved, presolve
 from .problem import Problem, build_problem
 from .report import EventLog, Progress
 from .search import Outcome, Search
@@ -68,6 +68,8 @@ def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> 
     start = time.perf_counter()
     original = problem = build_problem(model, opts.int_tol)
     reduction = presolve(problem, opts.feas_tol) if opts.presolve else None
+    if reduction is not None and reduction.infeasible:
+        return _proven_infeasible(model, problem, reduction, opts, start)
     if reduction is not None:
         problem = reduction.problem
     cuts = None
@@ -108,6 +110,17 @@ def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> 
     if opts.check and result.x is not None:
         model.check(result.x, tol=opts.feas_tol, int_tol=opts.int_tol)
     return result
+
+
+def _proven_infeasible(
+    model: Model, problem: Problem, reduction: Presolved, opts: BnbOptions, start: float
+) -> SolveResult:
+    """The result when the presolve proves that no integer point exists (no search)."""
+    if opts.log is not None:  # the log a caller asked for exists, with no node in it
+        EventLog(opts.log).close()
+    stats = reduction.stats(problem)
+    out = Outcome("infeasible", None, math.inf, math.inf, 0, 0, reduction.infeasible, stats)
+    return _result(problem, out, time.perf_counter() - start)
 
 
 def _options(options: BnbOptions | None, overrides: dict[str, Any]) -> BnbOptions:

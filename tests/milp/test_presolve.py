@@ -6,7 +6,6 @@ that by the optimum (against the oracle and against ``presolve=False``), by enum
 integer points of small models, and on MIPLIB points found by HiGHS.
 """
 
-import dataclasses
 import itertools
 import math
 from pathlib import Path
@@ -33,7 +32,8 @@ from milp.rules import piecewise_linear
 MIPLIB = Path(__file__).resolve().parents[3] / "shared" / "miplib3"
 FEAS_TOL = 1e-6
 INT_TOL = 1e-6
-STAT_KEYS = ("presolve_removed_columns", "presolve_removed_rows", "presolve_probing_fixings")
+STAT_KEYS = ("presolve_removed_columns", "presolve_removed_rows", "presolve_probing_fixings",
+             "presolve_integer_rows_tightened")
 
 
 def reduce(model: Model):
@@ -434,10 +434,13 @@ def test_probing_a_group_whose_every_member_is_infeasible_leaves_the_verdict_to_
     assert solve(m).status == "infeasible"
 
 
-# -- 4. row scale ----------------------------------------------------------------------
+# -- 4. tolerance of the shifted rows --------------------------------------------------
 
 
-def test_reduced_rows_measure_violations_against_the_unshifted_bound():
+def test_reduced_rows_measure_violations_as_the_model_does():
+    """The presolve shifts a row's bounds by its fixed columns' activity; the allowance is
+    absolute (milp.feasibility), so the reduced problem, the original problem and the model
+    give every point the same verdict, whatever the size of the bound shifted."""
     m = Model("scale")
     a = m.add_binary("a")
     e = m.add_binary("e")
@@ -457,19 +460,17 @@ def test_reduced_rows_measure_violations_against_the_unshifted_bound():
     i_lo = int(np.flatnonzero(red.rows == m.matrix().row_names.index("lower_big"))[0])
     assert rp.data.row_upper[i_up] == pytest.approx(3.0)
     assert rp.data.row_lower[i_lo] == pytest.approx(2.0)
-    unscaled = dataclasses.replace(rp, row_scale=None)
-    verdicts, differ = set(), 0
-    for share in (0.0, 2e-7, 5e-7, 9e-7, 1.2e-6, 2e-6, 5e-6):
-        for point in ((3.0 + share * (BIG + 3), 5.0), (1.0, 2.0 - share * (BIG - 2))):
+    verdicts = []
+    for miss in (0.0, 2e-7, 9e-7, 1.2e-6, 2e-6, 5e-6, 0.05):
+        for point in ((3.0 + miss, 5.0), (1.0, 2.0 - miss)):
             zr = np.array(point)
             full = red.expand(zr)
             ok = p.feasible(full, FEAS_TOL)
-            assert rp.feasible(zr, FEAS_TOL) == ok, (share, point)
-            assert (not m.violations(full, tol=FEAS_TOL)) == ok, (share, point)
-            verdicts.add(ok)
-            differ += unscaled.feasible(zr, FEAS_TOL) != ok
-    assert verdicts == {True, False}
-    assert differ == 6  # 2e-7 .. 9e-7 of the big bound, both rows: within it, not of 3 or 2
+            assert rp.feasible(zr, FEAS_TOL) == ok, (miss, point)
+            assert (not m.violations(full, tol=FEAS_TOL)) == ok, (miss, point)
+            assert ok == (miss <= FEAS_TOL), (miss, point)
+            verdicts.append(ok)
+    assert verdicts.count(True) == 6 and verdicts.count(False) == 8
     r = solve(m)
     assert r.status == "optimal" and r.objective == pytest.approx(-1.0, rel=1e-9)
 
