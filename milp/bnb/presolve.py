@@ -5,18 +5,15 @@ the feasibility tolerance), so the optimum, an infeasibility verdict and the tie
 solution pool collects are all unchanged. There is no dual argument (nothing is fixed
 because the objective would prefer it).
 
-0. **Integer rows.** A row whose columns are all integer and whose coefficients are
-   integers, or become integers when multiplied by a small scale ``s`` (the least common
-   multiple of their denominators, up to :data:`MAX_DENOMINATOR` each and
-   :data:`MAX_ROW_SCALE` in all), has an activity that moves in steps of ``g/s`` at
-   integer points, ``g`` the gcd of the scaled coefficients. Its bounds are rounded to
-   that lattice: ``hi ← (g/s)·⌊(hi + tol)·s/g⌋``, ``lo ← (g/s)·⌈(lo − tol)·s/g⌉``, with
-   ``tol`` the absolute feasibility tolerance, so that no integer point meeting the row
-   within the tolerance is lost. Bounds that cross prove the model infeasible: an equality
-   ``2x + 2y = 3000001`` has no integer solution, whatever the columns' bounds, and no
-   branching would ever show it. The step runs again on the reduced problem after step 3
+0. **Integer rows** (:mod:`milp.bnb.lattice`). The sides of every row of integer columns
+   with integer (or small-denominator) coefficients are rounded to the lattice of its
+   activity (its coefficients' gcd); sides that cross prove the model infeasible
+   (``2x + 2y = 3000001``), which no branching would show. Each such equality also gives
+   congruences ``x_k ≡ r_k (mod m_k)`` on its columns (``4x + 4y + 12z + 7w = b`` gives
+   ``w ≡ 3b (mod 4)``); their bounds are rounded to the class, here and at every node
+   (:attr:`Problem.congruences`). The step runs again on the reduced problem after step 3
    (fixed columns leave rows of integer columns behind, with new gcds), and for quadratic
-   objectives too (it changes row bounds only).
+   objectives too (it changes bounds only).
 1. **Propagation.** Activity-based bound tightening over every row from the root
    bounds (:class:`milp.bnb.propagate.Propagator`).
 2. **One-hot probing.** For each one-hot group ``Σ_{i∈G} δ_i = 1`` of at most
@@ -45,14 +42,13 @@ Steps 1–3 leave a quadratic objective alone.
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
-from fractions import Fraction
 
 import numpy as np
 import scipy.sparse as sp
 
 from ..relax import LPData
+from .lattice import Congruences, integer_rows, merge_congruences
 from .problem import Problem, find_one_hot_groups
 from .propagate import Propagator
 
@@ -65,13 +61,6 @@ PROBE_GROUP_MAX = 16
 REDUNDANCY_TOL = 1e-9
 #: See :data:`REDUNDANCY_TOL`.
 REDUNDANCY_SHARE = 0.1
-#: Step 0 scales a row's coefficients to integers with denominators up to this one...
-MAX_DENOMINATOR = 1000
-#: ... and a scale (their least common multiple) up to this one.
-MAX_ROW_SCALE = 10**6
-#: Step 0 leaves alone a row whose scaled coefficients or bounds reach this magnitude
-#: (beyond it a float no longer holds every integer).
-EXACT_INTEGER_LIMIT = 2.0**52
 
 
 @dataclass
@@ -126,123 +115,51 @@ class Presolved:
 def presolve(problem: Problem, feas_tol: float) -> Presolved | None:
     """Reduce ``problem`` (steps in the module docstring).
 
-    Returns None when there is nothing to do: no row bound to round (step 0) and nothing
-    to remove, or steps 1–3 give up (a quadratic objective, propagation proves the root
-    infeasible, the search then proves it as before, or no column or no row would be left).
-    A result whose ``infeasible`` is set proves the model has no integer point.
+    Returns None when there is nothing to do: no side to round and no congruence (step 0)
+    and nothing to remove, or steps 1–3 give up (a quadratic objective, propagation proves
+    the root infeasible, the search then proves it as before, or no column or no row would
+    be left). A result whose ``infeasible`` is set proves the model has no integer point.
     """
     if problem.n == 0 or problem.data.m == 0:
         return None
-    rounded = integer_rows(problem, feas_tol)
-    if rounded.infeasible:
-        return _identity(problem, rounded.tightened, rounded.infeasible)
-    if rounded.tightened:
-        problem = _with_row_bounds(problem, rounded.lower, rounded.upper)
+    lattice = integer_rows(problem, feas_tol)
+    if lattice.infeasible:
+        return _identity(problem, lattice.tightened, lattice.infeasible)
+    changed = lattice.tightened > 0 or len(lattice.congruences) > 0
+    if changed:
+        problem = _with_lattice(problem, lattice.lower, lattice.upper, lattice.congruences)
     reduced = _reduce(problem, feas_tol)
     if reduced is None:
-        return _identity(problem, rounded.tightened) if rounded.tightened else None
-    again = integer_rows(reduced.problem, feas_tol, reduced.rows)
-    reduced.integer_rows_tightened = rounded.tightened + again.tightened
-    if again.infeasible:
-        return _identity(problem, reduced.integer_rows_tightened, again.infeasible)
-    if again.tightened:
-        reduced.problem = _with_row_bounds(reduced.problem, again.lower, again.upper)
+        return _identity(problem, lattice.tightened) if changed else None
+    new_index = np.full(problem.n, -1, dtype=np.int64)
+    new_index[reduced.columns] = np.arange(reduced.columns.size)
+    kept = (problem.congruences.remapped(new_index)
+            if problem.congruences is not None else None)
+    row_names = problem.model.matrix().row_names
+    again = integer_rows(reduced.problem, feas_tol, [row_names[i] for i in reduced.rows])
+    reduced.integer_rows_tightened = lattice.tightened + again.tightened
+    merged = merge_congruences(kept, again.congruences, reduced.problem.names)
+    if again.infeasible or isinstance(merged, str):
+        return _identity(problem, reduced.integer_rows_tightened,
+                         again.infeasible or str(merged))
+    reduced.problem = _with_lattice(reduced.problem, again.lower, again.upper, merged)
     return reduced
 
 
-@dataclass
-class RoundedRows:
-    """Step 0's outcome: the rows' new bounds, how many moved, and a proof of infeasibility."""
-
-    lower: np.ndarray
-    upper: np.ndarray
-    tightened: int
-    infeasible: str
-
-
-def integer_rows(
-    problem: Problem, feas_tol: float, original_rows: np.ndarray | None = None
-) -> RoundedRows:
-    """Step 0: the bounds of the rows of integer columns rounded to their activity's lattice.
-
-    Only the model's own rows (:attr:`Problem.model_rows`) are read. ``original_rows``
-    maps the problem's rows to the model's (for the message naming an infeasible row).
-    """
-    d = problem.data
-    A = d.A.tocsr()
-    m = d.m if problem.model_rows is None else problem.model_rows
-    lower, upper = d.row_lower.copy(), d.row_upper.copy()
-    is_int = np.zeros(problem.n, dtype=bool)
-    is_int[problem.int_idx] = True
-    lengths = np.diff(A.indptr)[:m]
-    row_of = np.repeat(np.arange(m), lengths)
-    nz = A.indptr[m]
-    continuous = np.bincount(row_of, ~is_int[A.indices[:nz]], m) > 0
-    finite = np.isfinite(lower[:m]) | np.isfinite(upper[:m])
-    candidates = np.flatnonzero(~continuous & (lengths > 0) & finite)
-    if not candidates.size:
-        return RoundedRows(lower, upper, 0, "")
-    tightened = 0
-    bad = -1
-    for i in candidates:
-        s, e = A.indptr[i], A.indptr[i + 1]
-        scale = _integer_scale(A.data[s:e])
-        if scale is None:
-            continue
-        scaled = np.rint(A.data[s:e] * scale)
-        g = float(np.gcd.reduce(np.abs(scaled).astype(np.int64)))
-        lo, hi = lower[i], upper[i]
-        new_lo, new_hi = lo, hi
-        # k·g/s, not k·(g/s): for s = 1 the lattice points are exact.
-        if math.isfinite(hi) and abs(hi * scale) < EXACT_INTEGER_LIMIT:
-            new_hi = min(hi, math.floor((hi + feas_tol) * scale / g) * g / scale)
-        if math.isfinite(lo) and abs(lo * scale) < EXACT_INTEGER_LIMIT:
-            new_lo = max(lo, math.ceil((lo - feas_tol) * scale / g) * g / scale)
-        tightened += int(new_hi < hi) + int(new_lo > lo)
-        lower[i], upper[i] = new_lo, new_hi
-        if new_lo > new_hi:
-            bad = int(i)
-            break
-    if bad < 0:
-        return RoundedRows(lower, upper, tightened, "")
-    names = problem.model.matrix().row_names
-    label = names[bad if original_rows is None else int(original_rows[bad])]
-    lo, hi = d.row_lower[bad], d.row_upper[bad]
-    step = f"{g:g}" if scale == 1 else f"{g:g}/{scale}"
-    where = (f"its right-hand side {lo:.17g} is not one" if lo == hi
-             else f"none lies in [{lo:.17g}, {hi:.17g}]")
-    after = " once the presolve fixed some of its columns" if original_rows is not None else ""
-    reason = (
-        f"row {label}: its columns are integer and its coefficients multiples of {step}"
-        f"{after}, so at an integer point its activity is a multiple of {step}; {where} "
-        f"(within {feas_tol:g})"
-    )
-    return RoundedRows(lower, upper, tightened, reason)
-
-
-def _integer_scale(coefficients: np.ndarray) -> int | None:
-    """The least s > 0 that makes every coefficient an integer (to 1e-9 relative), or None
-    if it would exceed the limits of step 0."""
-    if np.all(coefficients == np.rint(coefficients)):
-        scale = 1
+def _with_lattice(
+    problem: Problem, lower: np.ndarray, upper: np.ndarray, congruences: Congruences | None
+) -> Problem:
+    """``problem`` with other row sides and congruences, its integer columns' bounds rounded
+    to their classes (the same rows, columns and objective)."""
+    col_lower, col_upper = problem.lower.copy(), problem.upper.copy()
+    if congruences is not None and len(congruences):
+        congruences.round_bounds(col_lower, col_upper)
     else:
-        scale = 1
-        for v in coefficients.tolist():
-            scale = math.lcm(scale, Fraction(v).limit_denominator(MAX_DENOMINATOR).denominator)
-            if scale > MAX_ROW_SCALE:
-                return None
-    scaled = coefficients * scale
-    if np.any(np.abs(scaled) >= EXACT_INTEGER_LIMIT):
-        return None
-    if scale > 1 and np.any(np.abs(scaled - np.rint(scaled)) > 1e-9 * np.abs(scaled)):
-        return None
-    return scale
-
-
-def _with_row_bounds(problem: Problem, lower: np.ndarray, upper: np.ndarray) -> Problem:
-    """``problem`` with other row bounds (the same rows, columns and objective)."""
-    data = dataclasses.replace(problem.data, row_lower=lower, row_upper=upper)
-    return dataclasses.replace(problem, data=data)
+        congruences = None
+    data = dataclasses.replace(problem.data, row_lower=lower, row_upper=upper,
+                               col_lower=col_lower, col_upper=col_upper)
+    return dataclasses.replace(problem, data=data, lower=col_lower.copy(),
+                               upper=col_upper.copy(), congruences=congruences)
 
 
 def _identity(problem: Problem, tightened: int, infeasible: str = "") -> Presolved:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
@@ -11,6 +12,9 @@ import scipy.sparse as sp
 from ..feasibility import INT_TOL, is_feasible
 from ..model import Model
 from ..relax import LPData
+
+if TYPE_CHECKING:
+    from .lattice import Congruences
 
 
 @dataclass(frozen=True)
@@ -69,6 +73,9 @@ class Problem:
     them); :meth:`feasible` checks those only. Rows beyond are the root's cuts: an integer
     point of the model meets them by construction, and numerical trouble in a cut must
     not reject a point the model accepts. None: every row."""
+    congruences: Congruences | None = None
+    """Integer columns every integer point holds to ``x_j ≡ r_j (mod m_j)`` (found by the
+    presolve, :mod:`milp.bnb.lattice`); propagation rounds their bounds to the class."""
     structures: list[dict] = field(default_factory=list)
     """The model's structures (:meth:`milp.model.Model.add_structure`) in this problem's
     column indices. After the presolve (:mod:`milp.bnb.presolve`) a column it removed reads
@@ -134,6 +141,7 @@ class Problem:
             self.model_upper,
             self.priority,
             model_rows=self.model_rows,
+            congruences=self.congruences,
             structures=self.structures,
         )
 

@@ -19,6 +19,10 @@ interval [x_{i−1}, x_i]. The rows imply it, but a single row cannot see it for
 the regions below x (their exclusion needs z's lower bound, which only δᵢ = 1
 gives).
 
+The congruences the presolve found on integer equalities (:mod:`milp.bnb.lattice`,
+``x_j ≡ r_j (mod m_j)``) round the bounds of their columns to the class in every round:
+a branch ``w <= 2`` on a column with ``w ≡ 3 (mod 4)`` is empty at once.
+
 Only integer columns' tightened bounds are handed to the LP; continuous ones
 are used within the rounds only (valid, but an LP fed bounds computed by
 floating-point sums can turn a feasible node numerically infeasible).
@@ -72,6 +76,8 @@ class Propagator:
         self.is_int = np.zeros(problem.n, dtype=bool)
         self.is_int[problem.int_idx] = True
         self.tol = feas_tol
+        # x_j ≡ r_j (mod m_j) of the presolve's integer equalities (milp.bnb.lattice).
+        self.congruences = problem.congruences
         # The rows' scale for the infeasibility test.
         finite_ru = np.where(np.isfinite(self.ru), self.ru, 0.0)
         finite_rl = np.where(np.isfinite(self.rl), self.rl, 0.0)
@@ -249,6 +255,8 @@ class Propagator:
             ints = self.is_int
             new_hi[ints] = np.floor(new_hi[ints] + _INT_SLACK)
             new_lo[ints] = np.ceil(new_lo[ints] - _INT_SLACK)
+            if self.congruences is not None:
+                self.congruences.round_bounds(new_lo, new_hi)
             # Continuous bounds move only by a clear margin (no creeping).
             cont = ~ints
             margin = 1e-6 * np.maximum(1.0, np.abs(np.where(np.isfinite(hi), hi, 0.0)))

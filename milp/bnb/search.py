@@ -143,8 +143,12 @@ class Search:
             self.o.obj_tol * max(1.0, inc_model),
         )
         if self.p.integral_objective:
-            # Any better integer point is at least 1 better.
-            slack = max(slack, 1.0 - 1e-9)
+            # Any better integer point is at least 1 better, and node bounds are integers
+            # then (Problem.round_bound): a bound above inc − 1 is at least inc. Half a unit,
+            # not 1 − 1e-9: from |inc| ≈ 1e7 on, inc − (1 − 1e-9) rounds to inc − 1 in
+            # floating point, and a node whose bound is inc − 1 was pruned with the better
+            # point it held.
+            slack = max(slack, 0.5)
         return self.inc_value - slack
 
     def global_bound(self) -> float:

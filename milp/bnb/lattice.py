@@ -1,0 +1,474 @@
+"""What rows of integer columns say about integer points: lattice and congruence reasoning.
+
+A row whose columns are all integer and whose coefficients are integers, or become
+integers when multiplied by a small scale ``s`` (the least common multiple of their
+denominators, up to :data:`MAX_DENOMINATOR` each and :data:`MAX_ROW_SCALE` in all), has an
+activity that moves in steps of ``g/s`` at integer points, ``g`` the gcd of the scaled
+coefficients. Two things follow, both valid for every integer point that meets the row
+within the absolute feasibility tolerance ``tol`` (:mod:`milp.feasibility`):
+
+1. **Rounded sides.** ``hi ← (g/s)·⌊(hi + tol)·s/g⌋`` and ``lo ← (g/s)·⌈(lo − tol)·s/g⌉``.
+   Sides that cross prove that no integer point meets the row: ``2x + 2y = 3000001`` has
+   no integer solution, whatever the columns' bounds, and no branching would ever show it
+   (each node's LP is feasible). An inequality's side moves to the lattice, which
+   tightens the LP.
+2. **Congruences.** On an equality ``Σ a_j x_j = b`` (scaled, so integer), take a column
+   k and ``g_k`` the gcd of the *other* coefficients: every integer point has
+   ``a_k x_k ≡ b (mod g_k)``, so ``x_k ≡ r_k (mod m_k)`` with ``d = gcd(a_k, g_k)``,
+   ``m_k = g_k/d`` and ``r_k = (b/d)·(a_k/d)⁻¹ mod m_k``. ``4x + 4y + 12z + 7w =
+   482769685`` gives ``w ≡ 3 (mod 4)``: a bound that branching puts on w is rounded to
+   that class, and a node with ``w <= 2`` is proven empty without an LP. Where a column is
+   in several equalities their congruences are merged (Chinese remainder theorem); two
+   that no integer meets prove the model infeasible.
+
+3. **Systems of equalities.** Rows can fail together where each alone has integer
+   points. The equalities that share continuous columns are combined to eliminate them
+   (exact rational Gaussian elimination): ``−18y + 1.5z = b₁`` and ``36x − 24y + 1.5z =
+   b₂`` give ``36x − 6y = b₂ − b₁``, a row of integer columns that 1. and 2. then read
+   (with the allowance the combination carries). And the integer equalities of each
+   connected set of rows (at most :data:`SYSTEM_MAX_ROWS` rows and
+   :data:`SYSTEM_MAX_COLUMNS` columns) are tested for an integer solution at all, bounds
+   aside, by Hermite elimination: unimodular column operations bring the system to a
+   lower-triangular form ``L y = c`` with ``x = U y``, which has an integer solution if and
+   only if the forward substitution divides evenly at every pivot (``x + y + 2z = 2k + 1``
+   with ``x − y + 2w = 0`` has none: their sum is even).
+
+The presolve (:mod:`milp.bnb.presolve`, step 0) applies all three at the root; the congruences
+go with the problem (:attr:`milp.bnb.problem.Problem.congruences`) to the bound
+propagation of every node (:class:`milp.bnb.propagate.Propagator`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import TYPE_CHECKING
+
+import numpy as np
+import scipy.sparse as sp
+
+if TYPE_CHECKING:
+    from .problem import Problem
+
+#: A row's coefficients are scaled to integers with denominators up to this one...
+MAX_DENOMINATOR = 1000
+#: ... and a scale (their least common multiple) up to this one.
+MAX_ROW_SCALE = 10**6
+#: Rows whose scaled coefficients or sides reach this magnitude, and columns whose bounds
+#: do, are left alone (beyond it a float no longer holds every integer).
+EXACT_INTEGER_LIMIT = 2.0**52
+#: A congruence modulus above this is not kept (its arithmetic would leave the floats).
+MAX_MODULUS = 2**40
+#: Systems of equalities (3. in the module docstring) are read up to this many rows...
+SYSTEM_MAX_ROWS = 100
+#: ... and columns per connected set of rows.
+SYSTEM_MAX_COLUMNS = 500
+#: Hermite elimination gives up (proves nothing) once an entry exceeds this magnitude.
+SYSTEM_MAX_ENTRY = 2**128
+
+
+@dataclass(frozen=True)
+class Congruences:
+    """Integer columns that every integer point holds to ``x_j ≡ r_j (mod m_j)``.
+
+    One entry per column (the congruences of several rows merged), ``m_j >= 2``.
+    """
+
+    cols: np.ndarray
+    moduli: np.ndarray
+    residues: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.cols.size)
+
+    def round_bounds(self, lower: np.ndarray, upper: np.ndarray) -> None:
+        """Move the columns' finite bounds inwards to their classes, in place."""
+        c = self.cols
+        lo, hi = lower[c], upper[c]
+        m, r = self.moduli, self.residues
+        ok_lo = np.abs(lo) < EXACT_INTEGER_LIMIT
+        ok_hi = np.abs(hi) < EXACT_INTEGER_LIMIT
+        lower[c] = np.where(ok_lo, lo + np.mod(r - np.where(ok_lo, lo, 0.0), m), lo)
+        upper[c] = np.where(ok_hi, hi - np.mod(np.where(ok_hi, hi, 0.0) - r, m), hi)
+
+    def remapped(self, new_index: np.ndarray) -> Congruences:
+        """The same congruences in another column numbering (−1: the column is gone)."""
+        j = new_index[self.cols]
+        keep = j >= 0
+        return Congruences(j[keep], self.moduli[keep], self.residues[keep])
+
+
+@dataclass
+class Lattice:
+    """What :func:`integer_rows` found.
+
+    Attributes
+    ----------
+    lower, upper : numpy.ndarray
+        The rows' sides, rounded (1. in the module docstring).
+    tightened : int
+        How many sides moved.
+    congruences : Congruences
+        The merged congruences of the equality rows (2.).
+    infeasible : str
+        Empty, or why no integer point exists.
+    """
+
+    lower: np.ndarray
+    upper: np.ndarray
+    tightened: int
+    congruences: Congruences
+    infeasible: str = ""
+
+
+def no_congruences() -> Congruences:
+    """An empty set of congruences."""
+    empty = np.zeros(0)
+    return Congruences(np.zeros(0, dtype=np.int64), empty, empty)
+
+
+def integer_rows(
+    problem: Problem, feas_tol: float, row_names: list[str] | None = None
+) -> Lattice:
+    """Round the sides of the rows of integer columns and collect the congruences.
+
+    Only the model's own rows (:attr:`Problem.model_rows`) are read. ``row_names`` name
+    the problem's rows in an infeasibility message (default: the model's).
+    """
+    d = problem.data
+    A = sp.csr_matrix(d.A)
+    m = d.m if problem.model_rows is None else problem.model_rows
+    lower, upper = d.row_lower.copy(), d.row_upper.copy()
+    is_int = np.zeros(problem.n, dtype=bool)
+    is_int[problem.int_idx] = True
+    lengths = np.diff(A.indptr)[:m]
+    row_of = np.repeat(np.arange(m), lengths)
+    continuous = np.bincount(row_of, ~is_int[A.indices[: A.indptr[m]]], m) > 0
+    finite = np.isfinite(lower[:m]) | np.isfinite(upper[:m])
+    candidates = np.flatnonzero(~continuous & (lengths > 0) & finite)
+    tightened = 0
+    found: dict[int, tuple[int, int]] = {}  # column -> (modulus, residue)
+    for i in candidates.tolist():
+        s, e = A.indptr[i], A.indptr[i + 1]
+        scale = integer_scale(A.data[s:e])
+        if scale is None:
+            continue
+        coefs = [int(v) for v in np.rint(A.data[s:e] * scale)]
+        g = math.gcd(*coefs)
+        lo, hi = lower[i], upper[i]
+        new_lo, new_hi = lo, hi
+        # k·g/s, not k·(g/s): for s = 1 the lattice points are exact.
+        if math.isfinite(hi) and abs(hi * scale) < EXACT_INTEGER_LIMIT:
+            new_hi = min(hi, math.floor((hi + feas_tol) * scale / g) * g / scale)
+        if math.isfinite(lo) and abs(lo * scale) < EXACT_INTEGER_LIMIT:
+            new_lo = max(lo, math.ceil((lo - feas_tol) * scale / g) * g / scale)
+        tightened += int(new_hi < hi) + int(new_lo > lo)
+        lower[i], upper[i] = new_lo, new_hi
+        if new_lo > new_hi:
+            names = problem.model.matrix().row_names if row_names is None else row_names
+            step = f"{g}" if scale == 1 else f"{g}/{scale}"
+            where = (f"its right-hand side {lo:.17g} is not one" if lo == hi
+                     else f"none lies in [{lo:.17g}, {hi:.17g}]")
+            reason = (f"row {names[i]}: its columns are integer and its coefficients "
+                      f"multiples of {step}, so at an integer point its activity is a "
+                      f"multiple of {step}; {where} (within {feas_tol:g})")
+            return Lattice(lower, upper, tightened, no_congruences(), reason)
+        if new_lo == new_hi and len(coefs) >= 2:
+            rhs = round(new_lo * scale)
+            cols = A.indices[s:e].tolist()
+            for col, (mod, res) in _row_congruences(coefs, rhs).items():
+                j = cols[col]
+                if j in found:
+                    merged = _crt(found[j], (mod, res))
+                    if merged is None:
+                        names = problem.model.matrix().row_names if row_names is None \
+                            else row_names
+                        return Lattice(lower, upper, tightened, no_congruences(), (
+                            f"column {problem.names[j]}: the equalities it is in need it "
+                            f"≡ {found[j][1]} (mod {found[j][0]}) and, by row {names[i]}, "
+                            f"≡ {res} (mod {mod}); no integer is both"))
+                    found[j] = merged
+                else:
+                    found[j] = (mod, res)
+    names = problem.model.matrix().row_names if row_names is None else row_names
+    reason = _equality_systems(problem, A, m, lower, upper, is_int, feas_tol, names, found)
+    if reason:
+        return Lattice(lower, upper, tightened, no_congruences(), reason)
+    return Lattice(lower, upper, tightened, _as_congruences(found))
+
+
+def _row_congruences(coefs: list[int], rhs: int) -> dict[int, tuple[int, int]]:
+    """For each position k of an integer equality ``Σ coefs·x = rhs`` whose other
+    coefficients share a factor with no integer inverse of its own, ``(m_k, r_k)``."""
+    n = len(coefs)
+    prefix = [0] * (n + 1)
+    suffix = [0] * (n + 1)
+    for k in range(n):
+        prefix[k + 1] = math.gcd(prefix[k], coefs[k])
+        suffix[n - 1 - k] = math.gcd(suffix[n - k], coefs[n - 1 - k])
+    out = {}
+    for k, a in enumerate(coefs):
+        g_other = math.gcd(prefix[k], suffix[k + 1])
+        d = math.gcd(a, g_other)
+        modulus = g_other // d
+        if modulus < 2:
+            continue
+        # rhs is a multiple of gcd(all) = d (the row's sides are on the lattice).
+        residue = (rhs // d) * pow(a // d, -1, modulus) % modulus
+        out[k] = (modulus, residue)
+    return out
+
+
+def _crt(a: tuple[int, int], b: tuple[int, int]) -> tuple[int, int] | None:
+    """``x ≡ r1 (mod m1)`` and ``x ≡ r2 (mod m2)`` as one congruence, or None if none."""
+    (m1, r1), (m2, r2) = a, b
+    g = math.gcd(m1, m2)
+    if (r2 - r1) % g:
+        return None
+    lcm = m1 // g * m2
+    t = ((r2 - r1) // g) * pow(m1 // g, -1, m2 // g) % (m2 // g) if m2 // g > 1 else 0
+    return lcm, (r1 + m1 * t) % lcm
+
+
+def integer_scale(coefficients: np.ndarray) -> int | None:
+    """The least s > 0 that makes every coefficient an integer, or None beyond
+    :data:`MAX_DENOMINATOR`, :data:`MAX_ROW_SCALE` or :data:`EXACT_INTEGER_LIMIT`.
+
+    A coefficient counts as p/q only if it is the float nearest p/q (0.1 is 1/10;
+    0.3333333333 is not 1/3: over columns up to 10⁹ the difference moves the activity by
+    more than the tolerance, and the rounded sides would cut off integer points)."""
+    scale = 1
+    if not np.all(coefficients == np.rint(coefficients)):
+        for v in coefficients.tolist():
+            f = _exact(v)
+            if f is None:
+                return None
+            scale = math.lcm(scale, f.denominator)
+            if scale > MAX_ROW_SCALE:
+                return None
+    if np.any(np.abs(coefficients * scale) >= EXACT_INTEGER_LIMIT):
+        return None
+    return scale
+
+
+def merge_congruences(
+    a: Congruences | None, b: Congruences | None, names: list[str]
+) -> Congruences | None | str:
+    """Both sets as one (per column, by the Chinese remainder theorem); a message naming
+    the column if two congruences of it have no common integer."""
+    if a is None or not len(a):
+        return b if b is not None and len(b) else None
+    if b is None or not len(b):
+        return a
+    found: dict[int, tuple[int, int]] = {}
+    for cong in (a, b):
+        for j, mod, res in zip(cong.cols.tolist(), cong.moduli.tolist(),
+                               cong.residues.tolist(), strict=True):
+            mr = (int(mod), int(res))
+            if j in found:
+                both = _crt(found[j], mr)
+                if both is None:
+                    return (f"column {names[j]}: its equalities need it ≡ {found[j][1]} "
+                            f"(mod {found[j][0]}) and ≡ {mr[1]} (mod {mr[0]}); no integer "
+                            "is both")
+                mr = both
+            found[j] = mr
+    return _as_congruences(found)
+
+
+def _as_congruences(found: dict[int, tuple[int, int]]) -> Congruences:
+    found = {j: mr for j, mr in found.items() if 2 <= mr[0] <= MAX_MODULUS}
+    cols = np.array(sorted(found), dtype=np.int64)
+    return Congruences(
+        cols,
+        np.array([float(found[j][0]) for j in cols.tolist()]),
+        np.array([float(found[j][1]) for j in cols.tolist()]),
+    )
+
+
+def _exact(v: float) -> Fraction | None:
+    """v as a fraction with a denominator up to MAX_DENOMINATOR whose nearest float is v
+    (0.1 is 1/10), or None."""
+    f = Fraction(v).limit_denominator(MAX_DENOMINATOR)
+    return f if float(f) == v else None
+
+
+def _equality_systems(
+    problem: Problem,
+    A: sp.csr_matrix,
+    m: int,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    is_int: np.ndarray,
+    feas_tol: float,
+    names: list[str],
+    found: dict[int, tuple[int, int]],
+) -> str:
+    """3. in the module docstring; adds the congruences of derived rows to ``found``.
+    Returns why no integer point exists, or ""."""
+    eq = np.flatnonzero((lower[:m] == upper[:m]) & np.isfinite(lower[:m])
+                        & (np.diff(A.indptr)[:m] > 0))
+    if eq.size < 2:
+        return ""
+    # Each equality as {column: coefficient} over exact fractions; rows that are not
+    # exact are left out (fewer rows prove less, never wrongly).
+    rows: dict[int, dict[int, Fraction]] = {}
+    rhs: dict[int, Fraction] = {}
+    for i in eq.tolist():
+        s, e = A.indptr[i], A.indptr[i + 1]
+        coefs = {}
+        for j, v in zip(A.indices[s:e].tolist(), A.data[s:e].tolist(), strict=True):
+            f = _exact(v)
+            if f is None:
+                break
+            coefs[j] = f
+        else:
+            b = _exact(float(lower[i]))
+            if b is not None and abs(float(lower[i])) < EXACT_INTEGER_LIMIT:
+                rows[i], rhs[i] = coefs, b
+    for component in _components(rows):
+        if len(component) < 2 or len(component) > SYSTEM_MAX_ROWS:
+            continue
+        columns = {j for i in component for j in rows[i]}
+        if len(columns) > SYSTEM_MAX_COLUMNS:
+            continue
+        derived = _eliminate_continuous(component, rows, rhs, is_int)
+        if derived is None:
+            continue
+        integer_rows_: list[tuple[list[int], list[int], int, list[int]]] = []
+        for combo, coefs, b, weight in derived:
+            cols = sorted(coefs)
+            scale = math.lcm(*(coefs[j].denominator for j in cols), b.denominator)
+            ints = [int(coefs[j] * scale) for j in cols]
+            g = math.gcd(*ints)
+            value = b * scale
+            allowance = weight * scale * Fraction(feas_tol)
+            nearest = round(value / g) * g
+            if abs(value - nearest) > allowance:
+                what = ", ".join(names[i] for i in combo)
+                return (f"rows {what}: a combination of these equalities that leaves out "
+                        f"their continuous columns reads Σ a·x = {float(value):.17g} over "
+                        f"integer columns with integer coefficients of gcd {g}, which no "
+                        f"integer point meets (within {feas_tol:g} on each row)")
+            if 2 * allowance < g:
+                integer_rows_.append((combo, cols, nearest, ints))
+        for combo, cols, b, ints in integer_rows_:
+            if len(combo) > 1:  # a derived row: its congruences, as step 2 reads a row
+                for k, (mod, res) in _row_congruences(ints, b).items():
+                    j = cols[k]
+                    merged = _crt(found[j], (mod, res)) if j in found else (mod, res)
+                    if merged is None:
+                        return (f"column {problem.names[j]}: the equalities it is in need "
+                                f"it in two residue classes that no integer shares")
+                    found[j] = merged
+        if len(integer_rows_) >= 2 and not _has_integer_solution(integer_rows_):
+            what = ", ".join(sorted({names[i] for combo, *_ in integer_rows_ for i in combo}))
+            return (f"rows {what}: these equalities have no integer solution together "
+                    "(Hermite elimination of their integer lattice; bounds aside), though "
+                    "each may have one alone")
+    return ""
+
+
+def _components(rows: dict[int, dict[int, Fraction]]) -> list[list[int]]:
+    """The rows in sets connected through shared columns (union-find)."""
+    parent = {i: i for i in rows}
+
+    def root(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    first_row: dict[int, int] = {}
+    for i, coefs in rows.items():
+        for j in coefs:
+            if j in first_row:
+                a, b = root(i), root(first_row[j])
+                if a != b:
+                    parent[a] = b
+            else:
+                first_row[j] = i
+    groups: dict[int, list[int]] = {}
+    for i in rows:
+        groups.setdefault(root(i), []).append(i)
+    return list(groups.values())
+
+
+def _eliminate_continuous(
+    component: list[int],
+    rows: dict[int, dict[int, Fraction]],
+    rhs: dict[int, Fraction],
+    is_int: np.ndarray,
+) -> list[tuple[list[int], dict[int, Fraction], Fraction, Fraction]] | None:
+    """The component's rows with every continuous column eliminated (Gaussian, exact):
+    ``(rows combined, coefficients, right-hand side, Σ|multipliers|)`` per row left over
+    integer columns; None if the rows fill in beyond the size limit."""
+    work = [([i], dict(rows[i]), rhs[i], Fraction(1)) for i in component]
+    continuous = sorted({j for i in component for j in rows[i] if not is_int[j]})
+    for c in continuous:
+        at = next((k for k, w in enumerate(work) if c in w[1]), None)
+        if at is None:
+            continue
+        p_combo, p_coefs, p_rhs, p_weight = work.pop(at)
+        for k, (combo, coefs, b, weight) in enumerate(work):
+            if c not in coefs:
+                continue
+            factor = coefs[c] / p_coefs[c]
+            new = dict(coefs)
+            for j, v in p_coefs.items():
+                value = new.get(j, Fraction(0)) - factor * v
+                if value:
+                    new[j] = value
+                else:
+                    new.pop(j, None)
+            if len(new) > SYSTEM_MAX_COLUMNS:
+                return None
+            work[k] = (combo + p_combo, new, b - factor * p_rhs, weight + abs(factor) * p_weight)
+    return [w for w in work if w[1]]
+
+
+def _has_integer_solution(system: list[tuple[list[int], list[int], int, list[int]]]) -> bool:
+    """Whether ``Σ_k ints[k]·x[cols[k]] = b`` for every row has an integer solution
+    (Hermite elimination by unimodular column operations); True when it gives up."""
+    columns = sorted({j for _, cols, _, _ in system for j in cols})
+    where = {j: k for k, j in enumerate(columns)}
+    M = []
+    for _, cols, _, ints in system:
+        row = [0] * len(columns)
+        for j, v in zip(cols, ints, strict=True):
+            row[where[j]] = v
+        M.append(row)
+    c = [b for _, _, b, _ in system]
+    n = len(columns)
+    y: list[int] = []
+    r = 0
+    for i, row in enumerate(M):
+        # Column operations on columns r.. until row i has one nonzero there, at column r.
+        while True:
+            nz = [k for k in range(r, n) if row[k]]
+            if len(nz) <= 1:
+                break
+            k_min = min(nz, key=lambda k: abs(row[k]))
+            for k in nz:
+                if k != k_min:
+                    q = row[k] // row[k_min]
+                    for other in M[i:]:
+                        other[k] -= q * other[k_min]
+                        if abs(other[k]) > SYSTEM_MAX_ENTRY:
+                            return True
+        nz = [k for k in range(r, n) if row[k]]
+        target = c[i] - sum(row[k] * y[k] for k in range(r))
+        if not nz:
+            if target != 0:
+                return False
+            continue
+        k = nz[0]
+        if k != r:
+            for other in M[i:]:
+                other[k], other[r] = other[r], other[k]
+        if target % row[r]:
+            return False
+        y.append(target // row[r])
+        r += 1
+    return True
