@@ -26,7 +26,17 @@ output:
   status, objective, bound, gap, nodes and seconds, one per line; with --json
   one JSON object with the keys status, objective, bound, gap, nodes, seconds,
   x (column name -> value) and also lp_solves, solver, message. Numbers that
-  are not finite (no point found, unbounded) are null in JSON.
+  are not finite (no point found, unbounded) are null in JSON. Nothing a
+  solver library prints reaches stdout (it goes to stderr).
+
+--compare:
+  solves with both, prints both answers and a verdict: they agree, or which
+  is right. The oracle is not ground truth: a disagreement is settled by
+  checking each point against every row (absolute tolerance 1e-6, see
+  milp.feasibility), a checked point refuting an "infeasible" or a worse
+  "optimal", and by an independent solve with highspy called directly (when
+  it is installed). With --json: {"bnb": {...}, "oracle": {...},
+  "settlement": {"agree", "right", "wrong", "reasons", "referee", "summary"}}.
 
 exit status:
   0 the solve ran, whatever its status (optimal, infeasible, unbounded,
@@ -131,6 +141,12 @@ def build_parser() -> argparse.ArgumentParser:
         "(linear objectives only)",
     )
     solve.add_argument(
+        "--compare",
+        action="store_true",
+        help="solve with both the branch-and-bound and the oracle and say whether they "
+        "agree, or which is right (see below)",
+    )
+    solve.add_argument(
         "--log",
         metavar="FILE",
         default=None,
@@ -169,31 +185,53 @@ def _fmt(v: float | None) -> str:
 
 
 def _run_solve(args: argparse.Namespace) -> int:
+    if args.oracle and args.compare:
+        raise _UsageError("--oracle and --compare exclude each other (--compare runs both)")
     if args.oracle and args.node_limit is not None:
         raise _UsageError("--node-limit is not available with --oracle")
     if args.oracle and args.log is not None:
         raise _UsageError("--log is not available with --oracle (it logs the branch-and-bound)")
     model = _read(args.file)
     # stdout carries only the answer (one JSON object with --json); OSQP 1.1 prints
-    # "Polishing not needed ..." through Python's stdout even with verbose=False.
+    # "Polishing not needed ..." through Python's stdout even with verbose=False, and
+    # HiGHS's C++ code writes to file descriptor 1 (milp.oracle redirects that).
     with contextlib.redirect_stdout(sys.stderr):
-        if args.oracle:
-            from .oracle import solve as oracle_solve
-
-            result = oracle_solve(model, time_limit=args.time_limit, rel_gap=args.gap)
-        else:
+        results = {}
+        if not args.oracle:
             from .bnb import solve
 
-            result = solve(
+            results["bnb"] = solve(
                 model,
                 time_limit=args.time_limit,
                 node_limit=args.node_limit,
                 rel_gap=args.gap,
                 log=args.log,
             )
+        if args.oracle or args.compare:
+            from .oracle import solve as oracle_solve
+
+            # Under --compare the oracle's point is checked by the settlement, not here.
+            results["oracle"] = oracle_solve(
+                model, time_limit=args.time_limit, rel_gap=args.gap, check=not args.compare
+            )
+        settlement = None
+        if args.compare:
+            from .oracle import settle
+
+            settlement = settle(model, results, rel_tol=max(args.gap, 1e-6),
+                                time_limit=args.time_limit)
+    if args.compare:
+        return _print_comparison(model, results, settlement, args.json)
+    (result,) = results.values()
     if args.json:
         print(json.dumps(result.to_json(model.column_names), allow_nan=False))
         return 0
+    for key, value in _lines(result, "oracle" if args.oracle else "bnb"):
+        print(f"{key:<10} {value}")
+    return 0
+
+
+def _lines(result: Any, solver: str) -> list[tuple[str, str]]:
     lines = [
         ("status", result.status),
         ("objective", _fmt(result.objective)),
@@ -201,12 +239,24 @@ def _run_solve(args: argparse.Namespace) -> int:
         ("gap", _fmt(result.gap)),
         ("nodes", str(result.nodes)),
         ("seconds", f"{result.seconds:.3f}"),
-        ("solver", result.solver or ("oracle" if args.oracle else "bnb")),
+        ("solver", result.solver or solver),
     ]
     if result.message:
         lines.append(("message", result.message))
-    for key, value in lines:
-        print(f"{key:<10} {value}")
+    return lines
+
+
+def _print_comparison(model: Model, results: dict, settlement: Any, as_json: bool) -> int:
+    if as_json:
+        out = {name: r.to_json(model.column_names) for name, r in results.items()}
+        out["settlement"] = settlement.to_json()
+        print(json.dumps(out, allow_nan=False))
+        return 0
+    for name, result in results.items():
+        print(f"[{name}]")
+        for key, value in _lines(result, name):
+            print(f"{key:<10} {value}")
+    print(f"verdict    {settlement.describe()}")
     return 0
 
 

@@ -58,3 +58,4 @@ def miplib3() -> Miplib3:
             "root, or set MIPLIB3_DIR)"
         )
     return Miplib3(folder, read_solutions(folder))
+

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from settling import disagreement
 
 from milp import LinExpr, Model
 from milp.bnb import solve
@@ -151,17 +152,18 @@ def test_random_milps_same_optimum_and_verdict_with_and_without_presolve_and_ora
     for seed in range(30):
         m = random_model(seed)
         p, red = reduce(m)
-        oracle = oracle_solve(m)
+        oracle = oracle_solve(m, check=False)
         off = solve(m, presolve=False)
+        assert disagreement(m, off, oracle) is None, seed
         for backend in ("linprog", "highspy"):
             on = solve(m, backend=backend)
-            assert on.status == off.status == oracle.status, (seed, backend)
-            if oracle.status == "optimal":
-                assert same_value(on.objective, oracle.objective), (seed, backend)
-                assert same_value(off.objective, oracle.objective), seed
+            assert on.status == off.status, (seed, backend)
+            assert disagreement(m, on, oracle) is None, (seed, backend)
+            if on.status == "optimal":
+                assert same_value(on.objective, off.objective), (seed, backend)
                 assert len(on.x) == m.num_columns
                 m.check(on.x, tol=FEAS_TOL, int_tol=INT_TOL)
-                assert same_value(m.objective_value(on.x), oracle.objective), seed
+                assert same_value(m.objective_value(on.x), on.objective), seed
             if red is None:
                 assert not any(k in on.stats for k in STAT_KEYS), seed
             else:

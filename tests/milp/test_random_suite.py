@@ -14,6 +14,7 @@ from collections import Counter
 
 import numpy as np
 import pytest
+from settling import disagreement
 
 from milp import LinExpr, Model
 from milp.bnb import solve
@@ -114,13 +115,13 @@ def test_random_milps_agree_with_the_oracle():
         model = random_milp(seed)
         opts = OPTION_CYCLE[seed % len(OPTION_CYCLE)]
         ours = solve(model, node_limit=20000, **opts)
-        ref = oracle_solve(model)
+        ref = oracle_solve(model, check=False)
         counts[ref.status] += 1
-        if ours.status != ref.status:
-            mismatches.append((seed, opts, ours.status, ref.status, ours.message, ref.message))
-        elif ref.status == "optimal" and not same_value(ours.objective, ref.objective):
-            mismatches.append((seed, opts, ours.objective, ref.objective))
-        elif ref.status == "optimal":
+        found = disagreement(model, ours, ref)
+        if found is not None:
+            mismatches.append((seed, opts, found))
+        elif ours.status == ref.status == "optimal" and same_value(ours.objective,
+                                                                    ref.objective):
             # The bound is a valid bound on the oracle's optimum.
             tol = 1e-6 * max(1.0, abs(ref.objective))
             if model.maximize:
