@@ -3,7 +3,8 @@
 For each model (the 9 designs of Tests I-III x N_a = 4, 6, 8, both layouts, and the four other
 objectives of Table 1 at N_a = 4, 6, 8) both solvers run on the same matrices in this process,
 `--repeat` times each (median reported); the table gives our time over HiGHS's and checks that
-the optima agree (1e-6 relative). Also: the time to assemble the paper-layout model for
+the optima agree (1e-6 relative; a disagreement is settled by milp.oracle.settle, which says
+who is right). Also: the time to assemble the paper-layout model for
 N_a = 8, beside HiGHS reading the same model from an MPS file (the peer that builds the same
 matrices).
 
@@ -23,6 +24,7 @@ from tabulate import tabulate
 
 from milp.bnb import solve
 from milp.mps import write_mps
+from milp.oracle import settle
 from milp.oracle import solve as oracle_solve
 from multicopter.assumptions import paper_assumptions
 from multicopter.catalog import paper_catalog
@@ -106,11 +108,16 @@ def main(argv: list[str] | None = None) -> int:
         form = build(cat, a, spec)
         t_bnb, r_bnb = median_time(
             lambda form=form: solve(form.model, progress_interval=None), args.repeat)
-        t_hi, r_hi = median_time(lambda form=form: oracle_solve(form.model), args.repeat)
-        same = abs(r_bnb.objective - r_hi.objective) <= 1e-6 * max(1.0, abs(r_hi.objective))
+        t_hi, r_hi = median_time(lambda form=form: oracle_solve(form.model, check=False),
+                                 args.repeat)
+        # The oracle is not ground truth: a disagreement is settled by the points' own row
+        # checks and an independent highspy solve, and the cell says who is right.
+        settlement = settle(form.model, {"bnb": r_bnb, "oracle": r_hi})
+        same = "yes" if settlement.agree else (
+            f"NO: {' and '.join(settlement.right) or 'undecided'} right")
         ratios.append(t_bnb / t_hi)
         rows.append([name, spec.layout, r_bnb.status, r_bnb.nodes, f"{t_bnb:.2f}",
-                     r_hi.nodes, f"{t_hi:.2f}", f"{t_bnb / t_hi:.2f}", "yes" if same else "NO"])
+                     r_hi.nodes, f"{t_hi:.2f}", f"{t_bnb / t_hi:.2f}", same])
         print(f"{name} {spec.layout}: ours {t_bnb:.2f} s, HiGHS {t_hi:.2f} s", file=sys.stderr)
     print(tabulate(rows, headers=["model", "layout", "status", "our nodes", "our s",
                                   "HiGHS nodes", "HiGHS s", "ours / HiGHS", "same optimum"],

@@ -10,6 +10,22 @@
   ``.npz`` output.
 - :mod:`milp.polish`, :mod:`milp.iis`, :mod:`milp.stats`: exact objectives of integer points,
   irreducible infeasible subsets, matrix statistics; :mod:`milp.cli` is ``python -m milp``.
+- :mod:`milp.feasibility`: what a feasible point is, for every part of the engine.
+
+Tolerances (:mod:`milp.feasibility` has the full table beside HiGHS's):
+
+======================  ======  ===========================================  =================
+name                    value   meaning                                      HiGHS
+======================  ======  ===========================================  =================
+``FEAS_TOL``            1e-6    a row's activity ``a·x`` and a column's      ``mip_feasibility
+(``feas_tol``)                  value may leave their bounds by this much,   _tolerance`` 1e-6,
+                                absolutely (never scaled by ``|rhs|``)       absolute
+``INT_TOL``             1e-6    an integer column's distance to an integer   the same
+(``int_tol``)
+``obj_tol``             1e-9    a node bound this close (relative) to the    ``mip_rel_gap``
+                                incumbent cannot improve it                  1e-4 (0 in the
+                                                                             oracle)
+======================  ======  ===========================================  =================
 
 This package never imports :mod:`multicopter`.
 """

@@ -6,8 +6,11 @@ and flags two numerical threats (``python -m milp stats`` prints them):
 
 Dynamic range (rule ``dynamic_range``)
     A row whose ``max|a_ij| / min|a_ij|`` (over its nonzeros) exceeds
-    ``1 / feas_tol`` (1e6 for the default 1e-6). A feasibility tolerance of
-    ``feas_tol`` is relative to the row's scale; once the ratio passes
+    ``1 / feas_tol`` (1e6 for the default 1e-6). An LP solver meets its
+    feasibility tolerance on rows it has scaled (about by their largest
+    coefficient), so in effect ``feas_tol`` applies relative to the row's scale
+    there (the engine then checks points absolutely, :mod:`milp.feasibility`);
+    once the ratio passes
     ``1 / feas_tol``, a unit change in the column with the smallest
     coefficient moves the row by less than ``feas_tol`` times its largest
     coefficient, so round-off in the large terms (and the tolerance itself)

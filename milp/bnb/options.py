@@ -28,8 +28,11 @@ class BnbOptions:
     int_tol : float
         A value within ``int_tol`` of an integer counts as integral.
     feas_tol : float
-        Row and bound tolerance (relative to ``max(1, |bound|)``, as
-        :meth:`milp.model.Model.violations` measures it) for accepting an incumbent.
+        Row and bound tolerance for accepting an incumbent: absolute, on each row's
+        activity ``a·x`` and each column's value, as :meth:`milp.model.Model.violations`
+        measures it (:mod:`milp.feasibility`, beside HiGHS's ``mip_feasibility_tolerance``,
+        also 1e-6 and absolute). Below 0.5, so that a row of integer columns with
+        integer coefficients is never met by an integer point that misses it.
     obj_tol : float
         Relative tolerance ``obj_tol · max(1, |incumbent|)`` below which a node's
         bound counts as no better than the incumbent (LP round-off, ~1e-9).
