@@ -47,6 +47,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
 
 if TYPE_CHECKING:
     from .problem import Problem
@@ -147,6 +148,7 @@ def integer_rows(
     continuous = np.bincount(row_of, ~is_int[A.indices[: A.indptr[m]]], m) > 0
     finite = np.isfinite(lower[:m]) | np.isfinite(upper[:m])
     candidates = np.flatnonzero(~continuous & (lengths > 0) & finite)
+    candidates = candidates[~_quiet(A, m, lengths, row_of, lower, upper, feas_tol)[candidates]]
     tightened = 0
     found: dict[int, tuple[int, int]] = {}  # column -> (modulus, residue)
     for i in candidates.tolist():
@@ -198,10 +200,37 @@ def integer_rows(
     return Lattice(lower, upper, tightened, _as_congruences(found))
 
 
+def _quiet(
+    A: sp.csr_matrix, m: int, lengths: np.ndarray, row_of: np.ndarray, lower: np.ndarray,
+    upper: np.ndarray, feas_tol: float,
+) -> np.ndarray:
+    """Rows with integer coefficients whose sides are on their lattice already and that
+    give no congruence (an equality with two unit coefficients gives none): the per-row
+    pass can skip them (a vector test; one-hot rows, most rows of 0-1 models)."""
+    data = A.data[: A.indptr[m]]
+    integral = (data == np.rint(data)) & (np.abs(data) < EXACT_INTEGER_LIMIT)
+    all_integral = np.bincount(row_of, ~integral, m) == 0
+    g = np.ones(m)
+    nonempty = lengths > 0
+    if nonempty.any():
+        ints = np.where(integral, np.abs(data), 0.0).astype(np.int64)
+        g[nonempty] = np.gcd.reduceat(ints, A.indptr[:m][nonempty])
+    g = np.maximum(g, 1.0)
+    lo, hi = lower[:m], upper[:m]
+    with np.errstate(invalid="ignore", over="ignore"):
+        hi_on = ~np.isfinite(hi) | (np.floor((hi + feas_tol) / g) * g >= hi)
+        lo_on = ~np.isfinite(lo) | (np.ceil((lo - feas_tol) / g) * g <= lo)
+    units = np.bincount(row_of, np.abs(data) == 1, m)
+    congruent = (lo == hi) & (units < 2) & (lengths >= 2)
+    return all_integral & hi_on & lo_on & ~congruent
+
+
 def _row_congruences(coefs: list[int], rhs: int) -> dict[int, tuple[int, int]]:
     """For each position k of an integer equality ``Σ coefs·x = rhs`` whose other
     coefficients share a factor with no integer inverse of its own, ``(m_k, r_k)``."""
     n = len(coefs)
+    if sum(1 for a in coefs if abs(a) == 1) >= 2:
+        return {}  # every column has a unit coefficient among the others: no modulus
     prefix = [0] * (n + 1)
     suffix = [0] * (n + 1)
     for k in range(n):
@@ -290,6 +319,8 @@ def _as_congruences(found: dict[int, tuple[int, int]]) -> Congruences:
 def _exact(v: float) -> Fraction | None:
     """v as a fraction with a denominator up to MAX_DENOMINATOR whose nearest float is v
     (0.1 is 1/10), or None."""
+    if v.is_integer():
+        return Fraction(int(v))
     f = Fraction(v).limit_denominator(MAX_DENOMINATOR)
     return f if float(f) == v else None
 
@@ -311,27 +342,37 @@ def _equality_systems(
                         & (np.diff(A.indptr)[:m] > 0))
     if eq.size < 2:
         return ""
-    # Each equality as {column: coefficient} over exact fractions; rows that are not
-    # exact are left out (fewer rows prove less, never wrongly).
-    rows: dict[int, dict[int, Fraction]] = {}
-    rhs: dict[int, Fraction] = {}
-    for i in eq.tolist():
-        s, e = A.indptr[i], A.indptr[i + 1]
-        coefs = {}
-        for j, v in zip(A.indices[s:e].tolist(), A.data[s:e].tolist(), strict=True):
-            f = _exact(v)
-            if f is None:
-                break
-            coefs[j] = f
-        else:
-            b = _exact(float(lower[i]))
-            if b is not None and abs(float(lower[i])) < EXACT_INTEGER_LIMIT:
-                rows[i], rhs[i] = coefs, b
-    for component in _components(rows):
-        if len(component) < 2 or len(component) > SYSTEM_MAX_ROWS:
+    # The connected sets of equalities (through shared columns), by the sparsity pattern
+    # alone; only those of a size Hermite elimination can afford are read as fractions.
+    E = A[eq]
+    pattern = sp.csr_matrix((np.ones(E.nnz), E.indices, E.indptr), shape=E.shape)
+    _, label = connected_components(pattern @ pattern.T, directed=False)
+    cache: dict[float, Fraction | None] = {}
+    for members in np.split(np.argsort(label, kind="stable"),
+                            np.flatnonzero(np.diff(np.sort(label))) + 1):
+        if not 2 <= members.size <= SYSTEM_MAX_ROWS:
             continue
-        columns = {j for i in component for j in rows[i]}
-        if len(columns) > SYSTEM_MAX_COLUMNS:
+        component = _without_free_rows(A, eq[members].tolist(), is_int)
+        if len(component) < 2 or np.unique(A[component].indices).size > SYSTEM_MAX_COLUMNS:
+            continue
+        # Each equality as {column: coefficient} over exact fractions; rows that are not
+        # exact are left out (fewer rows prove less, never wrongly).
+        rows: dict[int, dict[int, Fraction]] = {}
+        rhs: dict[int, Fraction] = {}
+        for i in component:
+            s, e = A.indptr[i], A.indptr[i + 1]
+            coefs = {}
+            for j, v in zip(A.indices[s:e].tolist(), A.data[s:e].tolist(), strict=True):
+                f = cache[v] if v in cache else cache.setdefault(v, _exact(v))
+                if f is None:
+                    break
+                coefs[j] = f
+            else:
+                b = _exact(float(lower[i]))
+                if b is not None and abs(float(lower[i])) < EXACT_INTEGER_LIMIT:
+                    rows[i], rhs[i] = coefs, b
+        component = list(rows)
+        if len(component) < 2:
             continue
         derived = _eliminate_continuous(component, rows, rhs, is_int)
         if derived is None:
@@ -370,29 +411,23 @@ def _equality_systems(
     return ""
 
 
-def _components(rows: dict[int, dict[int, Fraction]]) -> list[list[int]]:
-    """The rows in sets connected through shared columns (union-find)."""
-    parent = {i: i for i in rows}
-
-    def root(i: int) -> int:
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    first_row: dict[int, int] = {}
-    for i, coefs in rows.items():
-        for j in coefs:
-            if j in first_row:
-                a, b = root(i), root(first_row[j])
-                if a != b:
-                    parent[a] = b
-            else:
-                first_row[j] = i
-    groups: dict[int, list[int]] = {}
-    for i in rows:
-        groups.setdefault(root(i), []).append(i)
-    return list(groups.values())
+def _without_free_rows(A: sp.csr_matrix, rows: list[int], is_int: np.ndarray) -> list[int]:
+    """The rows left once every row with a continuous column that no other row of the set
+    has is removed, again and again: such a row holds for any values of the others (its
+    own continuous column absorbs it; bounds aside), so it constrains no integer point."""
+    rows = list(rows)
+    while True:
+        counts: dict[int, int] = {}
+        for i in rows:
+            for j in A.indices[A.indptr[i]:A.indptr[i + 1]].tolist():
+                if not is_int[j]:
+                    counts[j] = counts.get(j, 0) + 1
+        kept = [i for i in rows
+                if not any(not is_int[j] and counts[j] == 1
+                           for j in A.indices[A.indptr[i]:A.indptr[i + 1]].tolist())]
+        if len(kept) == len(rows):
+            return kept
+        rows = kept
 
 
 def _eliminate_continuous(
