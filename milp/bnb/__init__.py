@@ -13,6 +13,11 @@ Layout (search, relaxation and reporting kept apart)
 - :mod:`.propagate`: activity-based bound propagation at every node.
 - :mod:`.presolve`: before the root, the columns propagation and one-hot probing fix and
   the rows that can no longer bind are removed; the search works on what is left.
+- :mod:`.lattice`: rows of integer columns read as integer arithmetic (sides rounded to
+  the gcd lattice, congruences of integer equalities, equality systems without integer
+  solutions proven infeasible), for the presolve and every node's propagation.
+- What a feasible point is (absolute tolerances, beside HiGHS's): :mod:`milp.feasibility`;
+  every incumbent passes :meth:`.problem.Problem.feasible`.
 - :mod:`.cuts`: extended knapsack cover cuts at the root, and secant cuts at every node.
 - :mod:`.gomory`: Gomory mixed-integer cuts from the root LP's tableau.
 - :mod:`.search`: the loop. :mod:`.report`: progress lines and the event log.
