@@ -108,7 +108,13 @@ class Problem:
         :mod:`milp.feasibility`, absolute). Every incumbent the search accepts passes here."""
         d = self.data
         k = d.m if self.model_rows is None else self.model_rows
-        A = d.A if k == d.m else d.A[:k]
+        if k == d.m:
+            A = d.A
+        else:  # the model's rows without the cuts, sliced once per data
+            cached = self.__dict__.get("_model_A")
+            if cached is None or cached[0] is not d.A:
+                cached = self.__dict__["_model_A"] = (d.A, d.A[:k])
+            A = cached[1]
         return is_feasible(A, d.row_lower[:k], d.row_upper[:k], self.model_lower,
                            self.model_upper, x, tol, self.int_idx, int_tol)
 
