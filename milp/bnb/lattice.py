@@ -4,7 +4,7 @@ A row whose columns are all integer and whose coefficients are integers, or beco
 integers when multiplied by a small scale ``s`` (the least common multiple of their
 denominators, up to :data:`MAX_DENOMINATOR` each and :data:`MAX_ROW_SCALE` in all), has an
 activity that moves in steps of ``g/s`` at integer points, ``g`` the gcd of the scaled
-coefficients. Two things follow, both valid for every integer point that meets the row
+coefficients. Three things follow, each valid for every integer point that meets the rows
 within the absolute feasibility tolerance ``tol`` (:mod:`milp.feasibility`):
 
 1. **Rounded sides.** ``hi ← (g/s)·⌊(hi + tol)·s/g⌋`` and ``lo ← (g/s)·⌈(lo − tol)·s/g⌉``.
@@ -20,12 +20,13 @@ within the absolute feasibility tolerance ``tol`` (:mod:`milp.feasibility`):
    that class, and a node with ``w <= 2`` is proven empty without an LP. Where a column is
    in several equalities their congruences are merged (Chinese remainder theorem); two
    that no integer meets prove the model infeasible.
-
 3. **Systems of equalities.** Rows can fail together where each alone has integer
    points. The equalities that share continuous columns are combined to eliminate them
    (exact rational Gaussian elimination): ``−18y + 1.5z = b₁`` and ``36x − 24y + 1.5z =
-   b₂`` give ``36x − 6y = b₂ − b₁``, a row of integer columns that 1. and 2. then read
-   (with the allowance the combination carries). And the integer equalities of each
+   b₂`` give ``36x − 6y = b₂ − b₁``, a row of integer columns whose gcd test (1.) and
+   congruences (2.) are read too, with the allowance the combination carries (a row with a
+   continuous column no other row has is left out first: it constrains no integer point,
+   bounds aside). And the integer equalities of each
    connected set of rows (at most :data:`SYSTEM_MAX_ROWS` rows and
    :data:`SYSTEM_MAX_COLUMNS` columns) are tested for an integer solution at all, bounds
    aside, by Hermite elimination: unimodular column operations bring the system to a
