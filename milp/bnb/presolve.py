@@ -5,6 +5,15 @@ the feasibility tolerance), so the optimum, an infeasibility verdict and the tie
 solution pool collects are all unchanged. There is no dual argument (nothing is fixed
 because the objective would prefer it).
 
+0. **Integer rows** (:mod:`milp.bnb.lattice`). The sides of every row of integer columns
+   with integer (or small-denominator) coefficients are rounded to the lattice of its
+   activity (its coefficients' gcd); sides that cross prove the model infeasible
+   (``2x + 2y = 3000001``), which no branching would show. Each such equality also gives
+   congruences ``x_k ≡ r_k (mod m_k)`` on its columns (``4x + 4y + 12z + 7w = b`` gives
+   ``w ≡ 3b (mod 4)``); their bounds are rounded to the class, here and at every node
+   (:attr:`Problem.congruences`). The step runs again on the reduced problem after step 3
+   (fixed columns leave rows of integer columns behind, with new gcds), and for quadratic
+   objectives too (it changes bounds only).
 1. **Propagation.** Activity-based bound tightening over every row from the root
    bounds (:class:`milp.bnb.propagate.Propagator`).
 2. **One-hot probing.** For each one-hot group ``Σ_{i∈G} δ_i = 1`` of at most
@@ -27,7 +36,7 @@ hands the LP no bound computed by floating-point sums on a continuous column (se
 :mod:`milp.bnb.propagate` on why). The tightened integer bounds become the reduced
 problem's own bounds: a row dropped may rely on them.
 
-A quadratic objective is not presolved.
+Steps 1–3 leave a quadratic objective alone.
 """
 
 from __future__ import annotations
@@ -39,14 +48,19 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..relax import LPData
+from .lattice import Congruences, integer_rows, merge_congruences
 from .problem import Problem, find_one_hot_groups
 from .propagate import Propagator
 
 #: One-hot groups of at most this many members are probed (one propagation per member).
 PROBE_GROUP_MAX = 16
 #: A row is redundant when its activity range lies within its bounds widened by this
-#: share of ``max(1, |bound|)`` (far below the feasibility tolerance it is checked with).
+#: share of ``max(1, |bound|)``, and by no more than :data:`REDUNDANCY_SHARE` of the
+#: (absolute) feasibility tolerance: a point of the reduced problem then meets every row
+#: dropped within the tolerance the model checks it with.
 REDUNDANCY_TOL = 1e-9
+#: See :data:`REDUNDANCY_TOL`.
+REDUNDANCY_SHARE = 0.1
 
 
 @dataclass
@@ -65,6 +79,11 @@ class Presolved:
         A point of the original's length holding the removed columns' values.
     probing_fixings : int
         Integer columns fixed by step 2 beyond what step 1 fixed.
+    integer_rows_tightened : int
+        Row bounds step 0 moved (an equality counts once per side).
+    infeasible : str
+        Empty, or why the model has no integer point (step 0's proof; the problem is then
+        the unreduced one, and nothing is left to search).
     """
 
     problem: Problem
@@ -72,6 +91,8 @@ class Presolved:
     rows: np.ndarray
     x_fixed: np.ndarray
     probing_fixings: int
+    integer_rows_tightened: int = 0
+    infeasible: str = ""
 
     def expand(self, x: np.ndarray | None) -> np.ndarray | None:
         """A point of the reduced problem as a point of the original."""
@@ -87,17 +108,69 @@ class Presolved:
             "presolve_removed_columns": original.n - self.columns.size,
             "presolve_removed_rows": original.data.m - self.rows.size,
             "presolve_probing_fixings": self.probing_fixings,
+            "presolve_integer_rows_tightened": self.integer_rows_tightened,
         }
 
 
 def presolve(problem: Problem, feas_tol: float) -> Presolved | None:
     """Reduce ``problem`` (steps in the module docstring).
 
-    Returns None when there is nothing to remove, when the objective is quadratic, when
-    propagation proves the root infeasible (the search then proves it as before) or when
-    no column or no row would be left.
+    Returns None when there is nothing to do: no side to round and no congruence (step 0)
+    and nothing to remove, or steps 1–3 give up (a quadratic objective, propagation proves
+    the root infeasible, the search then proves it as before, or no column or no row would
+    be left). A result whose ``infeasible`` is set proves the model has no integer point.
     """
-    if problem.is_quadratic or problem.n == 0 or problem.data.m == 0:
+    if problem.n == 0 or problem.data.m == 0:
+        return None
+    lattice = integer_rows(problem, feas_tol)
+    if lattice.infeasible:
+        return _identity(problem, lattice.tightened, lattice.infeasible)
+    changed = lattice.tightened > 0 or len(lattice.congruences) > 0
+    if changed:
+        problem = _with_lattice(problem, lattice.lower, lattice.upper, lattice.congruences)
+    reduced = _reduce(problem, feas_tol)
+    if reduced is None:
+        return _identity(problem, lattice.tightened) if changed else None
+    new_index = np.full(problem.n, -1, dtype=np.int64)
+    new_index[reduced.columns] = np.arange(reduced.columns.size)
+    kept = (problem.congruences.remapped(new_index)
+            if problem.congruences is not None else None)
+    row_names = problem.model.matrix().row_names
+    again = integer_rows(reduced.problem, feas_tol, [row_names[i] for i in reduced.rows])
+    reduced.integer_rows_tightened = lattice.tightened + again.tightened
+    merged = merge_congruences(kept, again.congruences, reduced.problem.names)
+    if again.infeasible or isinstance(merged, str):
+        return _identity(problem, reduced.integer_rows_tightened,
+                         again.infeasible or str(merged))
+    reduced.problem = _with_lattice(reduced.problem, again.lower, again.upper, merged)
+    return reduced
+
+
+def _with_lattice(
+    problem: Problem, lower: np.ndarray, upper: np.ndarray, congruences: Congruences | None
+) -> Problem:
+    """``problem`` with other row sides and congruences, its integer columns' bounds rounded
+    to their classes (the same rows, columns and objective)."""
+    col_lower, col_upper = problem.lower.copy(), problem.upper.copy()
+    if congruences is not None and len(congruences):
+        congruences.round_bounds(col_lower, col_upper)
+    else:
+        congruences = None
+    data = dataclasses.replace(problem.data, row_lower=lower, row_upper=upper,
+                               col_lower=col_lower, col_upper=col_upper)
+    return dataclasses.replace(problem, data=data, lower=col_lower.copy(),
+                               upper=col_upper.copy(), congruences=congruences)
+
+
+def _identity(problem: Problem, tightened: int, infeasible: str = "") -> Presolved:
+    """A Presolved that removes nothing (row bounds rounded, or a proof of infeasibility)."""
+    return Presolved(problem, np.arange(problem.n), np.arange(problem.data.m),
+                     np.zeros(problem.n), 0, tightened, infeasible)
+
+
+def _reduce(problem: Problem, feas_tol: float) -> Presolved | None:
+    """Steps 1–3; None when they remove nothing or give up (see :func:`presolve`)."""
+    if problem.is_quadratic:
         return None
     propagator = Propagator(problem, feas_tol)
     root = propagator.run(problem.lower, problem.upper)
@@ -130,7 +203,8 @@ def presolve(problem: Problem, feas_tol: float) -> Presolved | None:
 
     data = problem.data
     A = data.A.tocsr()
-    keep_rows = ~_redundant(A, data.row_lower, data.row_upper, new_lo, new_hi)
+    keep_rows = ~_redundant(A, data.row_lower, data.row_upper, new_lo, new_hi,
+                            REDUNDANCY_SHARE * feas_tol)
     keep_cols = ~fixed
     if not keep_cols.any() or not keep_rows.any():
         return None
@@ -183,7 +257,7 @@ def presolve(problem: Problem, feas_tol: float) -> Presolved | None:
         model_upper=model_upper,
         priority=None if problem.priority is None else problem.priority[columns],
         propagated_rows=None,
-        row_scale=_scale_of(problem, rows),
+        model_rows=rows.size,
         structures=[_remapped(st, new_index) for st in problem.structures],
     )
     return Presolved(reduced_problem, columns, rows, x_fixed, probing_fixings)
@@ -227,14 +301,17 @@ def _probe_one_hot(
 
 def _redundant(
     A: sp.csr_matrix, row_lower: np.ndarray, row_upper: np.ndarray,
-    lo: np.ndarray, hi: np.ndarray,
+    lo: np.ndarray, hi: np.ndarray, max_slack: float,
 ) -> np.ndarray:
-    """Rows whose least and greatest activity over the box lie within their bounds."""
+    """Rows whose least and greatest activity over the box lie within their bounds (widened
+    by ``REDUNDANCY_TOL · max(1, |bound|)``, at most ``max_slack``)."""
     least = _extreme_activity(A, lo, hi, least=True)
     most = _extreme_activity(A, lo, hi, least=False)
 
     def slack(bound: np.ndarray) -> np.ndarray:
-        return REDUNDANCY_TOL * np.maximum(1.0, np.abs(np.where(np.isfinite(bound), bound, 0.0)))
+        relative = REDUNDANCY_TOL * np.maximum(
+            1.0, np.abs(np.where(np.isfinite(bound), bound, 0.0)))
+        return np.minimum(relative, max_slack)
 
     with np.errstate(invalid="ignore"):
         return (most <= row_upper + slack(row_upper)) & (least >= row_lower - slack(row_lower))
@@ -256,17 +333,6 @@ def _extreme_activity(
     unbounded = np.bincount(rows, infinite, A.shape[0]) > 0
     total[unbounded] = -np.inf if least else np.inf
     return total
-
-
-def _scale_of(problem: Problem, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The kept rows' unshifted bounds, for their tolerance (see Problem.row_scale)."""
-    if problem.row_scale is not None:
-        k = problem.row_scale[0].size
-        lower = np.concatenate([problem.row_scale[0], problem.data.row_lower[k:]])
-        upper = np.concatenate([problem.row_scale[1], problem.data.row_upper[k:]])
-    else:
-        lower, upper = problem.data.row_lower, problem.data.row_upper
-    return lower[rows].copy(), upper[rows].copy()
 
 
 def _remapped(structure: dict, new_index: np.ndarray) -> dict:
