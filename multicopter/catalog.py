@@ -25,10 +25,12 @@ means the named catalog, even where a folder of that name sits in the working di
 
 from __future__ import annotations
 
+import codecs
 import csv
 import dataclasses
+import io
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -36,6 +38,7 @@ from typing import Any
 from . import physics
 from .data import reference_dir
 from .errors import CatalogError
+from .validate import MAX_CATALOG_FILE_BYTES, MAX_CATALOG_ROWS, Range
 
 INCH_M = 0.0254
 
@@ -136,73 +139,127 @@ def _by_number(items: Sequence[Any], number: int, what: str) -> Any:
     raise KeyError(f"no {what} numbered {number} (the catalog has {numbers})")
 
 
-# --- columns: name -> (required, parser) ---------------------------------------------------------
-
-
-def _positive(x: float) -> str | None:
-    return None if x > 0 else "must be positive"
-
-
-def _non_negative(x: float) -> str | None:
-    return None if x >= 0 else "must be >= 0"
+# --- columns: name -> (required, plausible range) -------------------------------------------------
 
 
 @dataclass(frozen=True)
 class _Column:
     required: bool
-    check: Callable[[float], str | None] | None  # None: a text column
+    range: Range | None  # None: a text column
     integer: bool = False
 
 
+def _positive(high: float, unit: str) -> Range:
+    return Range(0.0, high, unit, low_open=True)
+
+
 _TEXT = _Column(False, None)
+_NUMBER = _Column(True, Range(0, MAX_CATALOG_ROWS, "", low_open=True), integer=True)
+_PRICE = _Column(True, Range(0.0, 1e7, "USD"))
+_MASS_G = _Column(True, _positive(1e6, "g"))
+_LENGTH_M = _Column(False, _positive(10.0, "m"))
+_CURRENT_A = _Column(False, _positive(1e5, "A"))
 PROPELLER_COLUMNS: Mapping[str, _Column] = {
-    "number": _Column(True, _positive, integer=True),
+    "number": _NUMBER,
     "name": _TEXT,
-    "mass_g": _Column(True, _positive),
-    "diameter_m": _Column(True, _positive),
-    "diameter_in": _Column(False, _positive),
-    "pitch_in": _Column(False, _positive),
-    "ct": _Column(True, _positive),
-    "cp": _Column(False, _positive),  # required unless a fallback is given (the paper's C_p)
-    "price_usd": _Column(True, _non_negative),
+    "mass_g": _MASS_G,
+    "diameter_m": _Column(True, _positive(10.0, "m")),
+    "diameter_in": _Column(False, _positive(400.0, "in")),
+    "pitch_in": _Column(False, _positive(400.0, "in")),
+    "ct": _Column(True, _positive(10.0, "")),
+    "cp": _Column(False, _positive(10.0, "")),  # required unless a fallback is given
+    "price_usd": _PRICE,
 }
 MOTOR_COLUMNS: Mapping[str, _Column] = {
-    "number": _Column(True, _positive, integer=True),
+    "number": _NUMBER,
     "name": _TEXT,
-    "kv_rpm_per_v": _Column(True, _positive),
-    "resistance_ohm": _Column(True, _positive),
-    "mass_g": _Column(True, _positive),
-    "max_current_a": _Column(False, _positive),
-    "max_power_w": _Column(False, _positive),
-    "inertia_kg_m2": _Column(False, _positive),
-    "rotor_diameter_m": _Column(False, _positive),
-    "rotor_length_m": _Column(False, _positive),
-    "rotor_wall_m": _Column(False, _positive),
-    "rotor_density_kg_m3": _Column(False, _positive),
-    "price_usd": _Column(True, _non_negative),
+    "kv_rpm_per_v": _Column(True, _positive(1e5, "rpm/V")),
+    "resistance_ohm": _Column(True, _positive(1e3, "ohm")),
+    "mass_g": _MASS_G,
+    "max_current_a": _CURRENT_A,
+    "max_power_w": _Column(False, _positive(1e7, "W")),
+    "inertia_kg_m2": _Column(False, _positive(1e3, "kg m^2")),
+    "rotor_diameter_m": _LENGTH_M,
+    "rotor_length_m": _LENGTH_M,
+    "rotor_wall_m": _LENGTH_M,
+    "rotor_density_kg_m3": _Column(False, _positive(1e5, "kg/m^3")),
+    "price_usd": _PRICE,
 }
 BATTERY_COLUMNS: Mapping[str, _Column] = {
-    "number": _Column(True, _positive, integer=True),
+    "number": _NUMBER,
     "name": _TEXT,
-    "mass_g": _Column(True, _positive),
-    "capacity_mah": _Column(True, _positive),
-    "voltage_v": _Column(True, _positive),
-    "max_current_a": _Column(False, _positive),
-    "price_usd": _Column(True, _non_negative),
+    "mass_g": _MASS_G,
+    "capacity_mah": _Column(True, _positive(1e7, "mAh")),
+    "voltage_v": _Column(True, _positive(1e4, "V")),
+    "max_current_a": _CURRENT_A,
+    "price_usd": _PRICE,
 }
+"""Each file's columns: required or not, and the plausible range of the value as written in
+the file (a value outside it is refused naming the file, row, field and range)."""
 _ROTOR = ("rotor_diameter_m", "rotor_length_m", "rotor_wall_m", "rotor_density_kg_m3")
+_OTHER_SEPARATORS = {";": "semicolons", "\t": "tabs", "|": "vertical bars"}
+
+
+def _decoded_text(path: Path) -> str:
+    """The file as text: UTF-8, with or without a byte-order mark, at most
+    :data:`~multicopter.validate.MAX_CATALOG_FILE_BYTES`."""
+    try:
+        size = path.stat().st_size
+        if size > MAX_CATALOG_FILE_BYTES:
+            raise CatalogError(path, f"{size} bytes, more than the {MAX_CATALOG_FILE_BYTES} "
+                               "bytes a catalog file may have (split the catalog)")
+        data = path.read_bytes()
+    except OSError as exc:
+        raise CatalogError(path, f"cannot read: {exc.strerror or exc}") from None
+    bom = len(codecs.BOM_UTF8) if data.startswith(codecs.BOM_UTF8) else 0
+    try:
+        return data[bom:].decode("utf-8")
+    except UnicodeDecodeError as exc:
+        offset = bom + exc.start
+        line = data[:offset].count(b"\n") + 1
+        raise CatalogError(
+            path, f"not UTF-8 text: byte 0x{data[offset]:02x} at byte offset {offset} (line "
+            f"{line}); save the file as UTF-8", row=line - 1 if line > 1 else None) from None
+
+
+def _check_separator(path: Path, header_line: str) -> None:
+    if "," in header_line:
+        return
+    for separator, name in _OTHER_SEPARATORS.items():
+        if separator in header_line:
+            raise CatalogError(path, f"the header's columns are separated by {name} "
+                               f"({separator!r}); a catalog file separates them by commas")
+
+
+def _value(path: Path, k: int, name: str, col: _Column, plausible: Range, text: str) -> float:
+    try:
+        value: float = int(text) if col.integer else float(text)
+    except ValueError:
+        kind = "an integer" if col.integer else "a number"
+        raise CatalogError(path, f"{text!r} is not {kind}", row=k, field=name) from None
+    problem = plausible.problem(value)
+    if problem:
+        raise CatalogError(path, f"{text!r} {problem}; give {plausible.describe()}",
+                           row=k, field=name)
+    return value
 
 
 def _read_rows(path: Path, columns: Mapping[str, _Column]) -> list[dict[str, Any]]:
     """Parse and check one CSV file; every value converted, blanks of optional columns None."""
     if not path.is_file():
         raise CatalogError(path, "file not found")
-    with path.open(newline="", encoding="utf-8-sig") as fh:
-        reader = csv.DictReader(fh, skipinitialspace=True)
+    text = _decoded_text(path)
+    _check_separator(path, text.split("\n", 1)[0])
+    reader = csv.DictReader(io.StringIO(text, newline=""), skipinitialspace=True)
+    try:
         header = [h.strip() for h in (reader.fieldnames or [])]
         if not header:
             raise CatalogError(path, "empty file (no header row)")
         raw_rows = list(reader)
+    except csv.Error as exc:
+        data_row = reader.line_num - 1  # the header is line 1
+        raise CatalogError(path, f"not a CSV file: {exc}", row=data_row if data_row > 0 else None
+                           ) from None
     for name in header:
         if name not in columns:
             known = ", ".join(columns)
@@ -215,35 +272,27 @@ def _read_rows(path: Path, columns: Mapping[str, _Column]) -> list[dict[str, Any
             raise CatalogError(path, "required column is missing", field=name)
     if not raw_rows:
         raise CatalogError(path, "empty file (a header but no rows)")
+    if len(raw_rows) > MAX_CATALOG_ROWS:
+        raise CatalogError(path, f"{len(raw_rows)} rows, more than the {MAX_CATALOG_ROWS} a "
+                           "catalog file may have (split the catalog)")
     rows: list[dict[str, Any]] = []
     seen: dict[int, int] = {}
     for k, raw in enumerate(raw_rows, start=1):
         if None in raw:  # csv puts surplus cells under the key None
             raise CatalogError(path, "more cells than columns in the header", row=k)
         row: dict[str, Any] = {}
-        for original, text in raw.items():
+        for original, cell in raw.items():
             name = original.strip()
             col = columns[name]
-            text = (text or "").strip()
-            if not text:
+            cell = (cell or "").strip()
+            if not cell:
                 if col.required:
                     raise CatalogError(path, "empty value in a required column", row=k, field=name)
                 row[name] = None
-                continue
-            if col.check is None:
-                row[name] = text
-                continue
-            try:
-                value: float = int(text) if col.integer else float(text)
-            except ValueError:
-                kind = "an integer" if col.integer else "a number"
-                raise CatalogError(path, f"{text!r} is not {kind}", row=k, field=name) from None
-            if not math.isfinite(value):
-                raise CatalogError(path, f"{text!r} is not a finite number", row=k, field=name)
-            problem = col.check(value)
-            if problem:
-                raise CatalogError(path, f"{text!r} {problem}", row=k, field=name)
-            row[name] = value
+            elif col.range is None:
+                row[name] = cell
+            else:
+                row[name] = _value(path, k, name, col, col.range, cell)
         number = row["number"]
         if number in seen:
             raise CatalogError(
@@ -405,11 +454,16 @@ def load_catalog(
     Raises
     ------
     CatalogError
-        A missing or empty file, a missing or unknown column, a value that is not a number, a
-        non-positive mass, diameter, capacity, voltage, KV or resistance, a duplicate component
-        number; the message names the file, row and field.
+        A missing or empty file, a file larger than
+        :data:`~multicopter.validate.MAX_CATALOG_FILE_BYTES` or not UTF-8 (the byte offset is
+        named), columns separated by something else than commas, a missing or unknown column, a
+        value that is not a number or outside its column's plausible range (``*_COLUMNS``), a
+        duplicate component number; the message names the file, row and field.
     """
     folder = resolve_catalog_dir(directory)
+    if folder.exists() and not folder.is_dir():
+        raise CatalogError(folder, "a file, not a catalog folder (give the folder that holds "
+                           "propellers.csv, motors.csv and batteries.csv)")
     if not folder.is_dir():
         raise CatalogError(folder, "catalog folder not found")
     if cp_fallback is None and folder.resolve() == reference_dir().resolve():

@@ -72,6 +72,7 @@ from .assumptions import Assumptions
 from .catalog import Battery, Catalog, Motor, Propeller
 from .design import DesignPoint, best, enumerate_designs, hover_table
 from .errors import UserInputError
+from .validate import LIMIT_RANGES
 
 if TYPE_CHECKING:
     from .formulation import Spec
@@ -79,7 +80,7 @@ if TYPE_CHECKING:
 OPERATING_POINTS = ("hover", "full-throttle")
 DEFAULT_MAX_HOVER_THROTTLE = 1.0
 """The command line's flyability limit: hover within the pack voltage."""
-MAX_HOVER_THROTTLE = 10.0
+MAX_HOVER_THROTTLE = LIMIT_RANGES["max_hover_throttle"].high
 """The largest --max-hover-throttle taken (a limit above that is a typing error)."""
 """Where the datasheet current and power limits are applied."""
 
@@ -97,13 +98,9 @@ LIMIT_LABELS = (
 """The row label of each limit, in the order of :class:`DesignLimits`' fields."""
 
 
-def _positive(value: float | None, flag: str, unit: str) -> None:
-    if value is None:
-        return
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise UserInputError(f"{flag} {value!r}: must be a number ({unit})")
-    if not (math.isfinite(value) and value > 0):
-        raise UserInputError(f"{flag} {value:g}: must be a positive number ({unit})")
+def _plausible(value: float | None, field: str, flag: str) -> None:
+    """A limit's value: None (not set) or a number in its plausible range."""
+    LIMIT_RANGES[field].check_optional(value, flag)
 
 
 def _point(value: str | None, flag: str) -> None:
@@ -147,19 +144,15 @@ class DesignLimits:
     max_hover_throttle: float | None = None
 
     def __post_init__(self) -> None:
-        _positive(self.min_flight_time_min, "--min-flight-time", "minutes")
-        _positive(self.max_time_constant_s, "--max-time-constant", "seconds")
+        _plausible(self.min_flight_time_min, "min_flight_time_min", "--min-flight-time")
+        _plausible(self.max_time_constant_s, "max_time_constant_s", "--max-time-constant")
         _point(self.motor_current, "--motor-current-limit")
         _point(self.motor_power, "--motor-power-limit")
         _point(self.battery_current, "--battery-current-limit")
-        _positive(self.min_thrust_to_weight, "--min-thrust-to-weight", "a ratio")
-        _positive(self.max_price_usd, "--max-price", "USD")
-        _positive(self.max_mass_kg, "--max-mass", "kg")
-        _positive(self.max_hover_throttle, "--max-hover-throttle", "a share of the pack voltage")
-        if self.max_hover_throttle is not None and self.max_hover_throttle > MAX_HOVER_THROTTLE:
-            raise UserInputError(
-                f"--max-hover-throttle {self.max_hover_throttle:g}: must be at most "
-                f"{MAX_HOVER_THROTTLE:g} (hover voltage / pack voltage; 1 = the full pack)")
+        _plausible(self.min_thrust_to_weight, "min_thrust_to_weight", "--min-thrust-to-weight")
+        _plausible(self.max_price_usd, "max_price_usd", "--max-price")
+        _plausible(self.max_mass_kg, "max_mass_kg", "--max-mass")
+        _plausible(self.max_hover_throttle, "max_hover_throttle", "--max-hover-throttle")
 
     @property
     def active(self) -> list[str]:
@@ -259,7 +252,7 @@ def limits_from_args(args: argparse.Namespace) -> DesignLimits | None:
 
 
 def _ms_to_s(ms: float) -> float:
-    _positive(ms, "--max-time-constant", "milliseconds")
+    LIMIT_RANGES["max_time_constant_s"].scaled(1000.0, "ms").check(ms, "--max-time-constant")
     return ms / 1000.0
 
 

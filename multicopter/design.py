@@ -22,6 +22,7 @@ from . import physics
 from .assumptions import Assumptions
 from .catalog import Battery, Catalog, Motor, Propeller
 from .errors import UserInputError
+from .validate import check_actuators
 
 TIE_RELATIVE_TOLERANCE = 1e-9
 """Designs whose objective values agree to this relative tolerance tie (see :func:`best`)."""
@@ -234,13 +235,7 @@ OBJECTIVES: Mapping[str, Objective] = MappingProxyType(
 
 
 def _check_inputs(n_actuators: int, payload_kg: float) -> None:
-    if isinstance(n_actuators, bool) or not isinstance(n_actuators, int):
-        raise UserInputError(f"n_actuators must be an integer, got {n_actuators!r}")
-    if n_actuators < 4 or n_actuators % 2:
-        raise UserInputError(
-            f"n_actuators must be an even number >= 4 (N_a/2 arms through the centre), "
-            f"got {n_actuators}"
-        )
+    check_actuators(n_actuators, flag="n_actuators")
     if not math.isfinite(payload_kg) or payload_kg < 0:
         raise UserInputError(f"payload_kg must be a finite number >= 0, got {payload_kg!r}")
 
