@@ -26,6 +26,8 @@ from .errors import UserInputError
 
 MIN_ACTUATORS = 4
 MAX_ACTUATORS = 64
+ACTUATOR_RANGE = f"an even number from {MIN_ACTUATORS} to {MAX_ACTUATORS}"
+"""The accepted N_a in words, for help texts."""
 ACTUATOR_RULE = (
     f"must be an even number >= {MIN_ACTUATORS} and <= {MAX_ACTUATORS} (N_a/2 arms through the "
     "centre with two actuators each, eqs. 46-57)"
@@ -70,6 +72,19 @@ def check_actuators(n_actuators: Any, layout: str | None = None, flag: str = "--
             "use --layout consistent"
         )
     return n_actuators
+
+
+PAPER_CATALOG_SIZES = (4, 3, 4)
+"""The numbers of propellers, motors and batteries Table 4's paper layout is laid out for."""
+
+
+def check_layout_fits(layout: str, sizes: tuple[int, int, int]) -> None:
+    """Refuse the paper layout for a catalog other than 4 x 3 x 4 (Table 4's index map)."""
+    if layout == "paper" and tuple(sizes) != PAPER_CATALOG_SIZES:
+        raise UserInputError(
+            f"--layout paper: Table 4 is laid out for 4 propellers, 3 motors and 4 batteries; "
+            f"this catalog has {sizes[0]}, {sizes[1]}, {sizes[2]}: use --layout consistent"
+        )
 
 
 def check_actuator_list(values: Sequence[Any], layout: str | None = None,
@@ -145,8 +160,6 @@ PAYLOAD_KG = Range(0.0, 1000.0, "kg")
 """m_L of eq. 19."""
 TIME_LIMIT_S = Range(0.0, 1e6, "s", low_open=True)
 """A solver's time limit per MILP."""
-STEP_FROM = Range(0.0, 1.0, "")
-"""simulate's --step-from: a share of the hover voltage (0 and 1 themselves are refused)."""
 
 LIMIT_RANGES: dict[str, Range] = {
     "min_flight_time_min": Range(0.0, 1e4, "min", low_open=True),
@@ -222,6 +235,8 @@ def check_output_file(path: str | Path, flag: str, endings: Sequence[str]) -> Pa
         An unknown ending, a folder where a file is meant, a folder that does not exist or is
         not writable, an existing file that is not writable.
     """
+    if not str(path):
+        raise UserInputError(f"{flag}: an empty file name")
     p = Path(path)
     if file_ending(p, endings) is None:
         suffix = "".join(p.suffixes) or "(none)"
@@ -244,6 +259,8 @@ def check_output_folder(path: str | Path, flag: str) -> Path:
     UserInputError
         A file where a folder is meant, a missing parent folder, a folder that is not writable.
     """
+    if not str(path):
+        raise UserInputError(f"{flag}: an empty folder name")
     p = Path(path)
     if p.exists():
         if not p.is_dir():

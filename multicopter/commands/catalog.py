@@ -23,10 +23,14 @@ from ..catalog import INCH_M, Battery, Catalog, Motor, Propeller, load_catalog
 from ..data import reference_dir
 from ..errors import UserInputError
 from ..market import build_market_catalog, write_market_catalog
-from ..synthetic import synthetic_catalog, write_catalog
+from ..synthetic import CATALOG_FILES, synthetic_catalog, write_catalog
+from ..validate import MAX_CATALOG_ROWS, check_output_folder
 
 HELP = ("write a template catalog (--template), check one (--check), write a synthetic one "
         "(--synthetic) or rebuild the market catalog (--build-market)")
+
+SYNTHETIC_SIZE = (10, 8, 6)
+"""--synthetic's numbers of propellers, motors and batteries unless --size says otherwise."""
 
 TEMPLATE_README = """\
 Component catalog for `multicopter ... --catalog DIR --layout consistent`
@@ -106,7 +110,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     what.add_argument("--template", metavar="DIR",
                       help="write the three CSV files with example rows and a README.txt")
     what.add_argument("--check", metavar="DIR",
-                      help="validate a catalog folder (or the name 'market'), print a summary")
+                      help="validate a catalog folder (or the name 'market': "
+                      "reference/catalogs/market), print a summary")
     what.add_argument("--synthetic", metavar="DIR",
                       help="write a seeded synthetic catalog (multicopter.synthetic)")
     what.add_argument("--build-market", action="store_true",
@@ -118,10 +123,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", metavar="DIR", default=None,
                         help="--build-market: where to write (default: "
                         "reference/catalogs/market)")
-    parser.add_argument("--size", type=int, nargs=3, metavar=("P", "M", "B"), default=(10, 8, 6),
-                        help="--synthetic: numbers of propellers, motors, batteries "
-                        "(default 10 8 6)")
-    parser.add_argument("--seed", type=int, default=0, help="--synthetic: the seed (default 0)")
+    parser.add_argument("--size", type=int, nargs=3, metavar=("P", "M", "B"), default=None,
+                        help="--synthetic: numbers of propellers, motors, batteries, each from "
+                        f"1 to {MAX_CATALOG_ROWS} (default {' '.join(map(str, SYNTHETIC_SIZE))})")
+    parser.add_argument("--seed", type=int, default=None,
+                        help="--synthetic: the seed, an integer >= 0 (default 0)")
     parser.add_argument("--force", action="store_true",
                         help="--template/--synthetic: overwrite existing catalog files")
 
@@ -167,11 +173,27 @@ def summary(catalog: Catalog) -> list[str]:
     return lines
 
 
+def _refuse_existing(folder: Path, names: Sequence[str], force: bool) -> None:
+    """Before anything is written: an existing catalog file is kept unless --force."""
+    if force:
+        return
+    for name in names:
+        if (folder / name).exists():
+            raise UserInputError(f"{folder / name}: already exists (choose an empty folder or "
+                                 "--force)")
+
+
 def run(args: argparse.Namespace) -> int:
     """Write or check a catalog; 2 for a malformed one (one line naming file, row, field)."""
     if (args.data is not None or args.out is not None) and not args.build_market:
         raise UserInputError("--data and --out go with --build-market")
+    if (args.size is not None or args.seed is not None) and args.synthetic is None:
+        raise UserInputError("--size and --seed go with --synthetic")
+    if args.force and args.template is None and args.synthetic is None:
+        raise UserInputError("--force goes with --template or --synthetic")
     if args.build_market:
+        if args.out is not None:
+            check_output_folder(args.out, "--out")
         build = build_market_catalog(args.data)
         print("\n".join(build.report()))
         out = args.out if args.out is not None else reference_dir() / "catalogs" / "market"
@@ -184,21 +206,24 @@ def run(args: argparse.Namespace) -> int:
         print("ok")
         return 0
     if args.template is not None:
-        folder = Path(args.template)
+        folder = check_output_folder(args.template, "--template")
         readme = folder / "README.txt"
-        if readme.exists() and not args.force:
-            raise UserInputError(f"{readme}: already exists (choose an empty folder or --force)")
+        _refuse_existing(folder, [*CATALOG_FILES, readme.name], args.force)
         written = write_catalog(template_catalog(), folder, overwrite=args.force)
         readme.write_text(TEMPLATE_README, encoding="utf-8")
         for path in [*written, readme]:
             print(f"wrote {path}")
         return 0
-    size = args.size
-    if any(n < 1 for n in size):
-        raise UserInputError(f"--size {' '.join(map(str, size))}: each count must be >= 1")
-    if args.seed < 0:
-        raise UserInputError(f"--seed {args.seed}: must be >= 0")
-    catalog = synthetic_catalog(*size, seed=args.seed)
+    size = SYNTHETIC_SIZE if args.size is None else tuple(args.size)
+    seed = 0 if args.seed is None else args.seed
+    if any(not 1 <= n <= MAX_CATALOG_ROWS for n in size):
+        raise UserInputError(f"--size {' '.join(map(str, size))}: each count must be from 1 to "
+                             f"{MAX_CATALOG_ROWS} (the most rows a catalog file may have)")
+    if seed < 0:
+        raise UserInputError(f"--seed {seed}: must be >= 0")
+    folder = check_output_folder(args.synthetic, "--synthetic")
+    _refuse_existing(folder, CATALOG_FILES, args.force)
+    catalog = synthetic_catalog(*size, seed=seed)
     for path in write_catalog(catalog, args.synthetic, overwrite=args.force):
         print(f"wrote {path}")
     return 0

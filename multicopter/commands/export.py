@@ -10,15 +10,16 @@ the pure A x <= b form of eq. 10).
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from milp.lpformat import write_lp
 from milp.mps import write_mps
 from milp.npzformat import write_npz
 
+from ..constraints import add_limit_arguments
 from ..errors import UserInputError
 from ..formulation import OBJECTIVES, TEST_CASES, Formulation, build
-from .optimize import add_design_arguments, load_inputs, make_spec
+from ..validate import ACTUATOR_RANGE, PAYLOAD_KG, check_output_file, file_ending
+from .optimize import add_design_arguments, check_problem_arguments, load_inputs, make_spec
 
 HELP = "write the MILP as .mps, .mps.gz, .lp or .npz for another solver"
 
@@ -32,27 +33,31 @@ def add_model_arguments(parser: argparse.ArgumentParser) -> None:
     Shared by ``export``, ``explain`` and ``audit``: each builds one MILP.
     """
     parser.add_argument("--actuators", type=int, required=True, metavar="N",
-                        help="number of actuators N_a (Table 4 has 4, 6 and 8)")
+                        help=f"number of actuators N_a, {ACTUATOR_RANGE} (Table 4 has 4, 6 "
+                        "and 8)")
     parser.add_argument("--case", choices=list(TEST_CASES),
                         help="a test case of the paper: "
                         + "; ".join(f"{k}: {v[2]}" for k, v in TEST_CASES.items()))
     parser.add_argument("--objective", choices=list(OBJECTIVES), default=None,
                         help="the criterion of Table 1 (instead of --case)")
     parser.add_argument("--payload", type=float, default=None, metavar="KG",
-                        help="payload m_L in kg, with --objective (default 0)")
+                        help=f"payload m_L, {PAYLOAD_KG.describe()}, with --objective "
+                        "(default 0)")
     add_design_arguments(parser, several_actuators=False)
-    try:
-        from ..constraints import add_limit_arguments
-    except ImportError:  # the designer limits are optional
-        return
     add_limit_arguments(parser)
+
+
+def check_model_arguments(args: argparse.Namespace, *, require_problem: bool) -> None:
+    """Check the arguments of :func:`add_model_arguments` before anything is read or built."""
+    if require_problem and not args.case and not args.objective:
+        raise UserInputError("give --case I|II|III or --objective "
+                             f"{{{','.join(OBJECTIVES)}}} [--payload KG]")
+    check_problem_arguments(args)
 
 
 def formulation_from_args(args: argparse.Namespace, *, require_problem: bool) -> Formulation:
     """Build the one MILP the arguments of :func:`add_model_arguments` describe."""
-    if require_problem and not args.case and not args.objective:
-        raise UserInputError("give --case I|II|III or --objective "
-                             f"{{{','.join(OBJECTIVES)}}} [--payload KG]")
+    check_model_arguments(args, require_problem=require_problem)
     catalog, assumptions, layout = load_inputs(args)
     return build(catalog, assumptions, make_spec(args, args.actuators, layout))
 
@@ -65,21 +70,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         + ", ".join(FORMATS))
 
 
-def format_of(path: str | Path) -> str:
-    """``"mps"``, ``"lp"`` or ``"npz"`` for a file name (a UserInputError for anything else)."""
-    name = Path(path).name.lower()
-    for ending, fmt in FORMATS.items():
-        if name.endswith(ending) and len(name) > len(ending):
-            return fmt
-    suffix = "".join(Path(path).suffixes) or "(none)"
-    raise UserInputError(f"-o {path}: unknown file extension {suffix}; use one of "
-                         f"{', '.join(FORMATS)}")
-
-
 def run(args: argparse.Namespace) -> int:
     """Build the MILP and write it."""
-    path = Path(args.output)
-    fmt = format_of(path)
+    path = check_output_file(args.output, "-o", list(FORMATS))
+    fmt = FORMATS[file_ending(path, list(FORMATS))]
     form = formulation_from_args(args, require_problem=True)
     try:
         if fmt == "mps":

@@ -15,24 +15,37 @@ import math
 
 from tabulate import tabulate
 
-from ..assumptions import load_assumptions
-from ..catalog import load_catalog
+from ..assumptions import Assumptions, load_assumptions
+from ..catalog import Catalog, load_catalog
+from ..constraints import DesignLimits, add_limit_arguments, limits_from_args
 from ..errors import UserInputError
 from ..formulation import OBJECTIVE_UNITS, OBJECTIVES, TEST_CASES, Spec
 from ..layout import LAYOUTS
 from ..optimize import SOLVERS, DesignResult, solve_design
+from ..validate import (
+    ACTUATOR_RANGE,
+    PAPER_CATALOG_SIZES,
+    PAYLOAD_KG,
+    TIME_LIMIT_S,
+    check_actuator_list,
+    check_actuators,
+    check_design_count,
+    check_layout_fits,
+)
 
 HELP = "choose the best propeller, motor and battery for an objective"
+
+CATALOG_HELP = ("a catalog: a folder with propellers.csv, motors.csv, batteries.csv, or the name "
+                "'market' (reference/catalogs/market); default the paper's Tables 5-7")
 
 
 def add_design_arguments(parser: argparse.ArgumentParser, *, several_actuators: bool) -> None:
     """The flags that say what to design (shared with `export`, `sweep`, `pareto`)."""
     if several_actuators:
         parser.add_argument("--actuators", type=int, nargs="+", default=[4, 6, 8], metavar="N",
-                            help="numbers of actuators N_a, one MILP each (default: 4 6 8)")
-    parser.add_argument("--catalog", metavar="DIR",
-                        help="folder with propellers.csv, motors.csv, batteries.csv "
-                        "(default: the paper's Tables 5-7)")
+                            help=f"numbers of actuators N_a, each {ACTUATOR_RANGE}, one MILP each "
+                            "(default: 4 6 8)")
+    parser.add_argument("--catalog", metavar="DIR", help=CATALOG_HELP)
     parser.add_argument("--layout", choices=list(LAYOUTS), default=None,
                         help="; ".join(f"{k}: {v}" for k, v in LAYOUTS.items())
                         + ". Default: paper for the paper's catalog, consistent otherwise")
@@ -47,69 +60,85 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a test case of the paper instead of --objective/--payload: "
                         + "; ".join(f"{k}: {v[2]}" for k, v in TEST_CASES.items()))
     parser.add_argument("--payload", type=float, default=None, metavar="KG",
-                        help="payload m_L in kg (default 0)")
+                        help=f"payload m_L, {PAYLOAD_KG.describe()} (default 0)")
     add_design_arguments(parser, several_actuators=True)
     parser.add_argument("--solver", choices=SOLVERS, default="bnb",
                         help="bnb: our branch-and-bound (default); oracle: scipy.optimize.milp "
                         "(HiGHS); enumerate: every design evaluated with the exact physics")
     parser.add_argument("--time-limit", type=float, default=None, metavar="S",
-                        help="time limit per MILP solve, seconds")
+                        help=f"time limit per MILP solve, {TIME_LIMIT_S.describe()}")
     parser.add_argument("--no-ties", action="store_true",
                         help="do not search for other optimal designs")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
-    try:
-        from ..constraints import add_limit_arguments
-    except ImportError:  # the designer limits are optional
-        return
     add_limit_arguments(parser)
 
 
 def resolve_design_problem(args: argparse.Namespace) -> tuple[str, float]:
-    """(objective, payload) from --case or --objective/--payload."""
+    """(objective, payload) from --case or --objective/--payload (the payload checked)."""
     if args.case:
         if args.objective is not None or args.payload is not None:
             raise UserInputError("--case sets the objective and payload: leave out "
                                  "--objective and --payload")
         objective, payload, _ = TEST_CASES[args.case]
         return objective, payload
-    return args.objective or "flight-time", 0.0 if args.payload is None else args.payload
+    payload = 0.0 if args.payload is None else PAYLOAD_KG.check(args.payload, "--payload")
+    return args.objective or "flight-time", payload
 
 
-def load_inputs(args: argparse.Namespace):
-    """The catalog, the assumptions and the layout the arguments ask for."""
+def check_problem_arguments(args: argparse.Namespace) -> DesignLimits | None:
+    """Check what to design before anything is read or built: --case / --objective /
+    --payload, then :func:`check_design_arguments`."""
+    resolve_design_problem(args)
+    return check_design_arguments(args)
+
+
+def check_design_arguments(args: argparse.Namespace) -> DesignLimits | None:
+    """Check each --actuators value against the N_a rule, and the designer limits.
+
+    Returns
+    -------
+    DesignLimits or None
+        The limits the flags give.
+    """
+    if isinstance(args.actuators, list):
+        check_actuator_list(args.actuators)
+    else:
+        check_actuators(args.actuators)
+    return limits_from_args(args)
+
+
+def load_inputs(args: argparse.Namespace) -> tuple[Catalog, Assumptions, str]:
+    """The catalog, the assumptions and the layout the arguments ask for; the N_a checked
+    against the layout and the catalog's size against what a model is built for."""
     catalog = load_catalog(args.catalog)
+    sizes = (len(catalog.propellers), len(catalog.motors), len(catalog.batteries))
+    check_design_count(*sizes, catalog.source)
     layout = args.layout
     if layout is None:
-        sizes = (len(catalog.propellers), len(catalog.motors), len(catalog.batteries))
-        layout = "paper" if args.catalog is None and sizes == (4, 3, 4) else "consistent"
+        layout = "paper" if args.catalog is None and sizes == PAPER_CATALOG_SIZES else "consistent"
+    check_layout_fits(layout, sizes)
+    actuators = args.actuators if isinstance(args.actuators, list) else [args.actuators]
+    for n in actuators:
+        check_actuators(n, layout)
     return catalog, load_assumptions(), layout
-
-
-def limits_of(args: argparse.Namespace):
-    """The designer limits given on the command line, if that part is built."""
-    try:
-        from ..constraints import limits_from_args
-    except ImportError:
-        return None
-    return limits_from_args(args)
 
 
 def make_spec(args: argparse.Namespace, n_actuators: int, layout: str) -> Spec:
     """The Spec for one N_a."""
     objective, payload = resolve_design_problem(args)
-    limits = limits_of(args)
-    if limits is not None:
-        return Spec(n_actuators, payload, objective, layout, limits=limits)
-    return Spec(n_actuators, payload, objective, layout)
+    return Spec(n_actuators, payload, objective, layout, limits=limits_from_args(args))
 
 
 def run(args: argparse.Namespace) -> int:
     """Solve one MILP per N_a and print the designs."""
+    check_problem_arguments(args)
+    options = {}
+    if args.time_limit is not None:
+        options["time_limit"] = TIME_LIMIT_S.check(args.time_limit, "--time-limit")
     catalog, assumptions, layout = load_inputs(args)
-    options = {} if args.time_limit is None else {"time_limit": args.time_limit}
+    specs = [make_spec(args, na, layout) for na in args.actuators]
     results: list[DesignResult] = []
-    for na in args.actuators:
-        spec = make_spec(args, na, layout)
+    for spec in specs:
         res = solve_design(catalog, assumptions, spec, args.solver,
                            find_ties=not args.no_ties, **options)
         if res.status == "infeasible":
@@ -138,7 +167,7 @@ def _best(results: list[DesignResult]) -> DesignResult | None:
     return min(solved, key=lambda r: r.comparison_value, default=None)
 
 
-def _diagnosis(catalog, assumptions, spec) -> str:
+def _diagnosis(catalog: Catalog, assumptions: Assumptions, spec: Spec) -> str:
     from ..constraints import hover_diagnosis
     from ..diagnose import diagnose
     from ..formulation import build

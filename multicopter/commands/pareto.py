@@ -11,16 +11,15 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 
 from tabulate import tabulate
 
-from ..constraints import limits_from_args
 from ..errors import UserInputError
 from ..formulation import OBJECTIVES
 from ..sweep import DISPLAY, pareto_front, plot_pareto
-from .sweep import add_common_arguments, load, solver_options
+from ..validate import PAYLOAD_KG
+from .sweep import add_common_arguments, check_common_arguments, load
 
 HELP = "non-dominated designs of two objectives (ε-constraint MILPs checked by enumeration)"
 
@@ -30,7 +29,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--objectives", nargs=2, required=True, choices=list(OBJECTIVES),
                         metavar="OBJ", help=f"two of {', '.join(OBJECTIVES)}")
     parser.add_argument("--payload", type=float, default=0.0, metavar="KG",
-                        help="payload m_L in kg (default 0)")
+                        help=f"payload m_L, {PAYLOAD_KG.describe()} (default 0)")
     add_common_arguments(parser, [4])
 
 
@@ -39,10 +38,8 @@ def run(args: argparse.Namespace) -> int:
     if args.objectives[0] == args.objectives[1]:
         raise UserInputError(f"--objectives: two different objectives, got "
                              f"{args.objectives[0]} twice")
-    if not (math.isfinite(args.payload) and args.payload >= 0):
-        raise UserInputError(f"--payload {args.payload:g}: must be a number >= 0 (kg)")
-    limits = limits_from_args(args)
-    options = solver_options(args)
+    PAYLOAD_KG.check(args.payload, "--payload")
+    limits, options = check_common_arguments(args)
     catalog, assumptions, layout, actuators = load(args)
 
     def progress(k: int, line: str) -> None:

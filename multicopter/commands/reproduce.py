@@ -18,6 +18,7 @@ from ..catalog import load_catalog
 from ..layout import LAYOUTS
 from ..optimize import SOLVERS
 from ..reproduce import compare_designs, format_design_tables, format_table4, table4_rows
+from ..validate import check_output_folder, require_matplotlib
 
 HELP = "solve the paper's 9 designs; print Tables 8-10, 4 and 11-14 beside the paper's"
 
@@ -32,7 +33,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="; ".join(f"{k}: {v}" for k, v in LAYOUTS.items())
                         + " (default: paper)")
     parser.add_argument("--figures", metavar="DIR",
-                        help="also write Figures 8-10 (simulated thrust responses) as PNG here")
+                        help="also write Figures 8-10 (simulated thrust responses) as PNG files "
+                        "into DIR (created if missing; needs matplotlib)")
     parser.add_argument("--no-validation", action="store_true",
                         help="leave out Tables 11-14 (the actuator simulation)")
     parser.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
@@ -40,6 +42,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Solve, compare, print."""
+    if args.figures is not None:
+        check_output_folder(args.figures, "--figures")
+        require_matplotlib("--figures")
     start = time.perf_counter()
     catalog, assumptions = load_catalog(), load_assumptions()
 

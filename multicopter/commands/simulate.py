@@ -24,6 +24,14 @@ from ..simulate import (
     default_step_protocol,
     simulate_design,
 )
+from ..validate import (
+    ACTUATOR_RANGE,
+    IMAGE_EXTENSIONS,
+    PAYLOAD_KG,
+    check_actuators,
+    check_plot_file,
+)
+from .optimize import CATALOG_HELP
 
 HELP = "simulate one design's actuator: hover point, eq. 8 time constant, 63 % rise time"
 
@@ -34,11 +42,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--motor", type=int, required=True, metavar="M", help="1-based number")
     parser.add_argument("--battery", type=int, required=True, metavar="B", help="1-based number")
     parser.add_argument(
-        "--actuators", type=int, required=True, metavar="N", help="N_a, an even number >= 4"
+        "--actuators", type=int, required=True, metavar="N", help=f"N_a, {ACTUATOR_RANGE}"
     )
-    parser.add_argument(
-        "--payload", type=float, default=0.0, metavar="KG", help="payload m_L (kg), default 0"
-    )
+    parser.add_argument("--payload", type=float, default=0.0, metavar="KG",
+                        help=f"payload m_L, {PAYLOAD_KG.describe()} (default 0)")
     step = parser.add_mutually_exclusive_group()
     step.add_argument(
         "--step-from",
@@ -57,11 +64,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="hover thrust per actuator: eq32 = F_req of eq. 32, the frame left out, where the "
         "paper evaluates eq. 8 (default); eq19 = x4/N_a, the frame included",
     )
-    parser.add_argument("--plot", metavar="FILE.png", help="also draw the response as a PNG")
+    parser.add_argument("--plot", metavar="FILE",
+                        help="also draw the response (" + ", ".join(IMAGE_EXTENSIONS)
+                        + "; needs matplotlib)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.add_argument(
-        "--catalog", metavar="DIR", help="a catalog folder (default: the paper's datasheets)"
-    )
+    parser.add_argument("--catalog", metavar="DIR", help=CATALOG_HELP)
 
 
 def _component(catalog: Catalog, kind: str, number: int) -> int:
@@ -90,13 +97,10 @@ def _protocol(args: argparse.Namespace) -> StepProtocol | None:
 
 
 def _check(args: argparse.Namespace) -> None:
-    if args.actuators < 4 or args.actuators % 2:
-        raise UserInputError(
-            f"--actuators {args.actuators}: must be an even number >= 4 "
-            "(N_a/2 arms through the centre)"
-        )
-    if not (math.isfinite(args.payload) and args.payload >= 0.0):
-        raise UserInputError(f"--payload {args.payload:g}: must be a number >= 0 (kg)")
+    """Every argument, before the catalog is read or anything simulated."""
+    check_actuators(args.actuators)
+    PAYLOAD_KG.check(args.payload, "--payload")
+    check_plot_file(args.plot)
 
 
 def report(sim: DesignSimulation) -> dict[str, Any]:

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from typing import Any
 
@@ -17,12 +16,13 @@ from tabulate import tabulate
 
 from ..assumptions import Assumptions
 from ..catalog import Catalog
-from ..constraints import add_limit_arguments, check_actuators, limits_from_args
+from ..constraints import DesignLimits, add_limit_arguments
 from ..errors import UserInputError
 from ..formulation import OBJECTIVES
 from ..optimize import SOLVERS, DesignResult
 from ..sweep import parse_grid, payload_sweep, plot_sweep
-from .optimize import add_design_arguments, load_inputs
+from ..validate import ACTUATOR_RANGE, IMAGE_EXTENSIONS, PAYLOAD_KG, TIME_LIMIT_S, check_plot_file
+from .optimize import add_design_arguments, check_design_arguments, load_inputs
 
 HELP = "best design per payload and N_a (table, --json, --plot)"
 
@@ -30,35 +30,45 @@ HELP = "best design per payload and N_a (table, --json, --plot)"
 def add_common_arguments(parser: argparse.ArgumentParser, actuators_default: list[int]) -> None:
     """The flags sweep and pareto share: N_a, catalog, layout, solver, output, limits."""
     parser.add_argument("--actuators", type=int, nargs="+", default=actuators_default,
-                        metavar="N", help="N_a values, even numbers >= 4 (default "
+                        metavar="N", help=f"N_a values, each {ACTUATOR_RANGE} (default "
                         f"{' '.join(map(str, actuators_default))})")
     add_design_arguments(parser, several_actuators=False)  # --catalog, --layout
     parser.add_argument("--solver", choices=SOLVERS, default="bnb",
                         help="bnb (ours), oracle (HiGHS via scipy) or enumerate (exact)")
     parser.add_argument("--time-limit", type=float, metavar="S",
-                        help="seconds per MILP solve (bnb, oracle)")
-    parser.add_argument("--plot", metavar="FILE.png", help="also draw a PNG")
+                        help=f"seconds per MILP solve (bnb, oracle), {TIME_LIMIT_S.describe()}")
+    parser.add_argument("--plot", metavar="FILE",
+                        help="also draw the result (" + ", ".join(IMAGE_EXTENSIONS)
+                        + "; needs matplotlib)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     add_limit_arguments(parser)
 
 
-def solver_options(args: argparse.Namespace) -> dict[str, Any]:
-    """Options for the MILP solvers: ``time_limit``; ``--quiet`` silences the B&B's progress."""
+def check_common_arguments(args: argparse.Namespace) -> tuple[DesignLimits | None, dict[str, Any]]:
+    """Check the flags of :func:`add_common_arguments` (and the payload) before any work.
+
+    Returns
+    -------
+    (DesignLimits or None, dict)
+        The limits, and the options for the MILP solvers (``time_limit``; ``--quiet`` silences
+        the B&B's progress).
+    """
+    limits = check_design_arguments(args)
+    check_plot_file(args.plot)
     options: dict[str, Any] = {}
     if args.time_limit is not None:
-        if not (math.isfinite(args.time_limit) and args.time_limit > 0):
-            raise UserInputError(f"--time-limit {args.time_limit:g}: must be a positive number")
-        options["time_limit"] = args.time_limit
+        options["time_limit"] = TIME_LIMIT_S.check(args.time_limit, "--time-limit")
     if args.quiet and args.solver == "bnb":
         options["progress_interval"] = None
-    return options
+    return limits, options
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """--payload, --objective and the common flags."""
     parser.add_argument("--payload", required=True, metavar="START:STOP:STEP",
-                        help="payloads in kg, e.g. 0:2:0.25 (or a single value)")
+                        help=f"payloads in kg, e.g. 0:2:0.25 (or a single value), each "
+                        f"{PAYLOAD_KG.describe()}")
     parser.add_argument("--objective", choices=list(OBJECTIVES), default="flight-time",
                         help="Table 1 objective (default flight-time)")
     add_common_arguments(parser, [4, 6, 8])
@@ -67,8 +77,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def load(args: argparse.Namespace) -> tuple[Catalog, Assumptions, str, list[int]]:
     """Catalog (numbering checked), assumptions, layout and the checked N_a values."""
     catalog, assumptions, layout = load_inputs(args)
-    actuators = [check_actuators(n, layout) for n in args.actuators]
-    return catalog, assumptions, layout, actuators
+    return catalog, assumptions, layout, list(args.actuators)
 
 
 def _progress(k: int, total: int, res: DesignResult) -> None:
@@ -79,8 +88,10 @@ def _progress(k: int, total: int, res: DesignResult) -> None:
 def run(args: argparse.Namespace) -> int:
     """Solve the sweep and print it."""
     payloads = parse_grid(args.payload, "--payload")
-    limits = limits_from_args(args)
-    options = solver_options(args)
+    if payloads[-1] > PAYLOAD_KG.high:
+        raise UserInputError(f"--payload {args.payload}: {payloads[-1]:g} kg is above the "
+                             f"plausible range; give payloads {PAYLOAD_KG.describe()}")
+    limits, options = check_common_arguments(args)
     catalog, assumptions, layout, actuators = load(args)
     sweep = payload_sweep(catalog, assumptions, payloads, actuators, args.objective,
                           layout=layout, solver=args.solver, limits=limits,
