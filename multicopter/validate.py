@@ -251,23 +251,21 @@ def check_output_file(path: str | Path, flag: str, endings: Sequence[str]) -> Pa
 
 
 def check_output_folder(path: str | Path, flag: str) -> Path:
-    """Check a folder a command will write files into (created if missing, its parent must
-    exist).
+    """Check a folder a command will write files into (created with its parents if missing).
 
     Raises
     ------
     UserInputError
-        A file where a folder is meant, a missing parent folder, a folder that is not writable.
+        A file where a folder is meant (the folder or one of its parents), a nearest existing
+        folder that is not writable.
     """
     if not str(path):
         raise UserInputError(f"{flag}: an empty folder name")
     p = Path(path)
-    if p.exists():
-        if not p.is_dir():
-            raise UserInputError(f"{flag} {path}: cannot write: a file, not a folder")
-        _writable_folder(p, flag, path)
-    else:
-        _writable_folder(p.parent, flag, path)
+    if p.exists() and not p.is_dir():
+        raise UserInputError(f"{flag} {path}: cannot write: a file, not a folder")
+    existing = next(q for q in (p, *p.parents) if q.exists())
+    _writable_folder(existing, flag, path)
     return p
 
 

@@ -24,7 +24,7 @@ from ..data import reference_dir
 from ..errors import UserInputError
 from ..market import build_market_catalog, write_market_catalog
 from ..synthetic import CATALOG_FILES, synthetic_catalog, write_catalog
-from ..validate import MAX_CATALOG_ROWS, check_output_folder
+from ..validate import MAX_CATALOG_FILE_BYTES, MAX_CATALOG_ROWS, check_output_folder
 
 HELP = ("write a template catalog (--template), check one (--check), write a synthetic one "
         "(--synthetic) or rebuild the market catalog (--build-market)")
@@ -36,10 +36,13 @@ TEMPLATE_README = """\
 Component catalog for `multicopter ... --catalog DIR --layout consistent`
 =========================================================================
 
-Three CSV files, one component per row, any number of rows. The first row is the header;
-units are part of the column names. Components are numbered 1, 2, 3, ... in file order
-(the `number` column); results name them by these numbers. Empty cells are allowed only in
-optional columns. Check a folder with `multicopter catalog --check DIR`.
+Three CSV files, one component per row. The first row is the header; units are part of the
+column names. Components are numbered 1, 2, 3, ... in file order (the `number` column);
+results name them by these numbers. Empty cells are allowed only in optional columns.
+Each file is UTF-8 text (with or without a byte-order mark), its cells separated by commas,
+at most {max_bytes} bytes and {max_rows} rows; every value must lie in its column's plausible
+range (masses up to 1e6 g, for instance), which `--check` names when one does not. Check a
+folder with `multicopter catalog --check DIR`.
 
 propellers.csv
   number          1, 2, 3, ... in file order                                    required
@@ -210,7 +213,8 @@ def run(args: argparse.Namespace) -> int:
         readme = folder / "README.txt"
         _refuse_existing(folder, [*CATALOG_FILES, readme.name], args.force)
         written = write_catalog(template_catalog(), folder, overwrite=args.force)
-        readme.write_text(TEMPLATE_README, encoding="utf-8")
+        readme.write_text(TEMPLATE_README.format(max_bytes=MAX_CATALOG_FILE_BYTES,
+                                                 max_rows=MAX_CATALOG_ROWS), encoding="utf-8")
         for path in [*written, readme]:
             print(f"wrote {path}")
         return 0

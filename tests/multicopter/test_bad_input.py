@@ -84,7 +84,7 @@ def _scratch(root: Path) -> None:
 CASES: list[tuple] = [
     # --- reproduce
     (["reproduce", "--figures", "afile.txt"], ["--figures afile.txt", "a file, not a folder"]),
-    (["reproduce", "--figures", "nodir/figs"], ["--figures nodir/figs", "does not exist"]),
+    (["reproduce", "--figures", "afile.txt/figs"], ["--figures afile.txt/figs", "not a folder"]),
     (["reproduce", "--figures", "figs"], ["--figures", "matplotlib"], NO_MPL),
     (["reproduce", "--solver", "cplex"], ["--solver", "invalid choice"]),
     (["reproduce", "--layout", "diagonal"], ["--layout", "invalid choice"]),
@@ -194,7 +194,7 @@ CASES: list[tuple] = [
     (["catalog", "--check", "negative"], ["field 'resistance_ohm'", "must be positive"]),
     (["catalog", "--check", "nowhere"], ["nowhere", "not found"]),
     (["catalog", "--template", "afile.txt"], ["--template afile.txt", "a file, not a folder"]),
-    (["catalog", "--template", "nodir/t"], ["--template nodir/t", "does not exist"]),
+    (["catalog", "--template", "afile.txt/t"], ["--template afile.txt/t", "not a folder"]),
     (["catalog", "--template", "cat"], ["cat/propellers.csv", "already exists"]),
     (["catalog", "--synthetic", "cat"], ["cat/propellers.csv", "already exists"]),
     (["catalog", "--synthetic", "new", "--size", "0", "1", "1"], ["--size 0 1 1"]),
