@@ -149,48 +149,44 @@ class _Column:
     integer: bool = False
 
 
-def _positive(high: float, unit: str) -> Range:
-    return Range(0.0, high, unit, low_open=True)
-
-
 _TEXT = _Column(False, None)
-_NUMBER = _Column(True, Range(0, MAX_CATALOG_ROWS, "", low_open=True), integer=True)
+_NUMBER = _Column(True, Range(1, MAX_CATALOG_ROWS), integer=True)
 _PRICE = _Column(True, Range(0.0, 1e7, "USD"))
-_MASS_G = _Column(True, _positive(1e6, "g"))
-_LENGTH_M = _Column(False, _positive(10.0, "m"))
-_CURRENT_A = _Column(False, _positive(1e5, "A"))
+_MASS_G = _Column(True, Range(0.01, 1e6, "g"))
+_LENGTH_M = _Column(False, Range(1e-4, 10.0, "m"))
+_CURRENT_A = _Column(False, Range(0.01, 1e5, "A"))
 PROPELLER_COLUMNS: Mapping[str, _Column] = {
     "number": _NUMBER,
     "name": _TEXT,
     "mass_g": _MASS_G,
-    "diameter_m": _Column(True, _positive(10.0, "m")),
-    "diameter_in": _Column(False, _positive(400.0, "in")),
-    "pitch_in": _Column(False, _positive(400.0, "in")),
-    "ct": _Column(True, _positive(10.0, "")),
-    "cp": _Column(False, _positive(10.0, "")),  # required unless a fallback is given
+    "diameter_m": _Column(True, Range(0.01, 10.0, "m")),
+    "diameter_in": _Column(False, Range(0.4, 400.0, "in")),
+    "pitch_in": _Column(False, Range(0.1, 400.0, "in")),
+    "ct": _Column(True, Range(1e-3, 1.0)),
+    "cp": _Column(False, Range(1e-3, 1.0)),  # required unless a fallback is given
     "price_usd": _PRICE,
 }
 MOTOR_COLUMNS: Mapping[str, _Column] = {
     "number": _NUMBER,
     "name": _TEXT,
-    "kv_rpm_per_v": _Column(True, _positive(1e5, "rpm/V")),
-    "resistance_ohm": _Column(True, _positive(1e3, "ohm")),
+    "kv_rpm_per_v": _Column(True, Range(1.0, 1e5, "rpm/V")),
+    "resistance_ohm": _Column(True, Range(1e-4, 1e3, "ohm")),
     "mass_g": _MASS_G,
     "max_current_a": _CURRENT_A,
-    "max_power_w": _Column(False, _positive(1e7, "W")),
-    "inertia_kg_m2": _Column(False, _positive(1e3, "kg m^2")),
+    "max_power_w": _Column(False, Range(0.01, 1e7, "W")),
+    "inertia_kg_m2": _Column(False, Range(1e-12, 1e3, "kg m^2")),
     "rotor_diameter_m": _LENGTH_M,
     "rotor_length_m": _LENGTH_M,
     "rotor_wall_m": _LENGTH_M,
-    "rotor_density_kg_m3": _Column(False, _positive(1e5, "kg/m^3")),
+    "rotor_density_kg_m3": _Column(False, Range(1.0, 1e5, "kg/m^3")),
     "price_usd": _PRICE,
 }
 BATTERY_COLUMNS: Mapping[str, _Column] = {
     "number": _NUMBER,
     "name": _TEXT,
     "mass_g": _MASS_G,
-    "capacity_mah": _Column(True, _positive(1e7, "mAh")),
-    "voltage_v": _Column(True, _positive(1e4, "V")),
+    "capacity_mah": _Column(True, Range(1.0, 1e7, "mAh")),
+    "voltage_v": _Column(True, Range(0.1, 1e4, "V")),
     "max_current_a": _CURRENT_A,
     "price_usd": _PRICE,
 }

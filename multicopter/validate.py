@@ -131,9 +131,13 @@ class Range:
         """Why ``value`` is outside the range (``None`` when it is inside)."""
         if not math.isfinite(value):
             return "not a finite number"
+        positive = self.low > 0 or self.low_open
+        if positive and value <= 0:
+            return "must be positive"
+        if value < 0 <= self.low:
+            return "must be >= 0"
         if value < self.low or (self.low_open and value == self.low):
-            return "must be positive" if self.low_open and self.low == 0 else (
-                "must be >= 0" if self.low == 0 else f"must be at least {self.low:g}")
+            return "is below the plausible range"
         if value > self.high:
             return "is above the plausible range"
         return None

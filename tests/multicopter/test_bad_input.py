@@ -75,6 +75,7 @@ def _scratch(root: Path) -> None:
     _edit(catalog("nul"), "propellers.csv", ",0.1222,", ",0.12\x0022,")
     _edit(catalog("wide_field"), "motors.csv", "4108-380KV", "x" * 200_000)
     _edit(catalog("negative"), "motors.csv", ",0.222,", ",-0.222,")
+    _edit(catalog("tiny_ct"), "propellers.csv", ",0.1222,", ",1e-300,")  # overflowed the physics
     (root / "afile.txt").write_text("not a folder\n")
     (root / "plot.png").mkdir()  # a folder where a file is meant
     (root / "model.mps").mkdir()
@@ -124,7 +125,7 @@ CASES: list[tuple] = [
     (["optimize", "--catalog", "semi"], ["semi/batteries.csv", "semicolons", "commas"]),
     (["optimize", "--catalog", "big"], ["big/propellers.csv", f"{MAX_CATALOG_FILE_BYTES} bytes"]),
     (["optimize", "--catalog", "huge_mass"],
-     ["huge_mass/propellers.csv, row 1, field 'mass_g'", "'1e300'", "at most 1e+06 g"]),
+     ["huge_mass/propellers.csv, row 1, field 'mass_g'", "'1e300'", "from 0.01 to 1e+06 g"]),
     (["optimize", "--catalog", "dup"], ["dup/motors.csv, row 2, field 'number'", "duplicate"]),
     (["optimize", "--catalog", "nowhere"], ["nowhere", "catalog folder not found"]),
     (["optimize", "--catalog", "afile.txt"], ["afile.txt", "a file, not a catalog folder"]),
@@ -192,6 +193,9 @@ CASES: list[tuple] = [
     (["catalog", "--check", "nul"], ["nul/propellers.csv, row 1, field 'ct'", "not a number"]),
     (["catalog", "--check", "wide_field"], ["wide_field/motors.csv", "not a CSV file"]),
     (["catalog", "--check", "negative"], ["field 'resistance_ohm'", "must be positive"]),
+    (["catalog", "--check", "tiny_ct"], ["field 'ct'", "'1e-300' is below the plausible range",
+                                         "from 0.001 to 1"]),
+    (["optimize", "--catalog", "tiny_ct", "--solver", "enumerate"], ["field 'ct'", "below"]),
     (["catalog", "--check", "nowhere"], ["nowhere", "not found"]),
     (["catalog", "--template", "afile.txt"], ["--template afile.txt", "a file, not a folder"]),
     (["catalog", "--template", "afile.txt/t"], ["--template afile.txt/t", "not a folder"]),
