@@ -19,7 +19,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .. import physics
-from ..catalog import INCH_M, Battery, Catalog, Motor, Propeller, load_catalog
+from ..catalog import INCH_M, PROPELLER_COLUMNS, Battery, Catalog, Motor, Propeller, load_catalog
 from ..data import reference_dir
 from ..errors import UserInputError
 from ..market import build_market_catalog, write_market_catalog
@@ -40,9 +40,10 @@ Three CSV files, one component per row. The first row is the header; units are p
 column names. Components are numbered 1, 2, 3, ... in file order (the `number` column);
 results name them by these numbers. Empty cells are allowed only in optional columns.
 Each file is UTF-8 text (with or without a byte-order mark), its cells separated by commas,
-at most {max_bytes} bytes and {max_rows} rows; every value must lie in its column's plausible
-range (masses up to 1e6 g, for instance), which `--check` names when one does not. Check a
-folder with `multicopter catalog --check DIR`.
+at most {max_bytes} bytes and {max_rows} rows. Every value must lie in its column's
+plausible range, which `--check` names when one does not
+(mass_g, for instance: {mass_range}).
+Check a folder with `multicopter catalog --check DIR`.
 
 propellers.csv
   number          1, 2, 3, ... in file order                                    required
@@ -213,8 +214,9 @@ def run(args: argparse.Namespace) -> int:
         readme = folder / "README.txt"
         _refuse_existing(folder, [*CATALOG_FILES, readme.name], args.force)
         written = write_catalog(template_catalog(), folder, overwrite=args.force)
-        readme.write_text(TEMPLATE_README.format(max_bytes=MAX_CATALOG_FILE_BYTES,
-                                                 max_rows=MAX_CATALOG_ROWS), encoding="utf-8")
+        readme.write_text(TEMPLATE_README.format(
+            max_bytes=MAX_CATALOG_FILE_BYTES, max_rows=MAX_CATALOG_ROWS,
+            mass_range=PROPELLER_COLUMNS["mass_g"].range.describe()), encoding="utf-8")
         for path in [*written, readme]:
             print(f"wrote {path}")
         return 0

@@ -132,7 +132,7 @@ def make_spec(args: argparse.Namespace, n_actuators: int, layout: str) -> Spec:
 def run(args: argparse.Namespace) -> int:
     """Solve one MILP per N_a and print the designs."""
     check_problem_arguments(args)
-    options = {}
+    options: dict[str, float] = {}
     if args.time_limit is not None:
         options["time_limit"] = TIME_LIMIT_S.check(args.time_limit, "--time-limit")
     catalog, assumptions, layout = load_inputs(args)

@@ -46,7 +46,8 @@ def add_common_arguments(parser: argparse.ArgumentParser, actuators_default: lis
 
 
 def check_common_arguments(args: argparse.Namespace) -> tuple[DesignLimits | None, dict[str, Any]]:
-    """Check the flags of :func:`add_common_arguments` (and the payload) before any work.
+    """Check the flags of :func:`add_common_arguments` before any work (the plot's path and
+    matplotlib too, before the solving).
 
     Returns
     -------
