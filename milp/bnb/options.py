@@ -69,6 +69,15 @@ class BnbOptions:
         At every node, the secant rows of the convex (or concave) piecewise-
         linear approximations the model records, where the LP point violates
         them (see :class:`milp.bnb.cuts.SecantCuts`); linear objectives only.
+    hints : bool
+        Use what the model tells the search beyond its rows when it has it: branching
+        priorities (:meth:`milp.model.Model.add_column`) and structure records such as
+        the piecewise-linear approximations' (:meth:`milp.model.Model.add_structure`).
+        An MPS file carries none. False: solve from the rows alone, as from a file.
+    detect_structure : bool or None
+        Probe the members of the one-hot groups for implications and rank the small
+        groups for branching, from the rows alone (see :mod:`milp.bnb.structure`).
+        None (default): only when the model brings no hints (or ``hints`` is False).
     backend : str
         LP backend (see :data:`milp.relax.BACKENDS`): ``linprog`` or ``highspy``;
         by default ``highspy`` when that package is installed, else ``linprog``
@@ -113,6 +122,8 @@ class BnbOptions:
     cuts: bool = True
     gomory_cuts: bool = True
     secant_cuts: bool = True
+    hints: bool = True
+    detect_structure: bool | None = None
     backend: str = field(default_factory=lambda: default_backend())
     log: str | Path | TextIO | None = None
     progress_interval: float | None = 5.0

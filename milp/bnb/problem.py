@@ -21,6 +21,39 @@ class OneHotGroup:
     members: np.ndarray  # column indices, ascending (the row order of a PWL chain)
 
 
+@dataclass(frozen=True)
+class ImpliedBounds:
+    """Implications ``δ_j = 1 → lower_k <= x_k <= upper_k`` over a problem's columns.
+
+    Found by probing (:mod:`milp.bnb.structure`); bound propagation fixes δ_j to 0 at a
+    node whose box on x_k misses ``[lower_k, upper_k]`` (:mod:`milp.bnb.propagate`).
+    ``n`` is the column count of the problem whose indices these are: a problem of
+    another size (a presolved one) needs :meth:`remapped` first.
+    """
+
+    n: int
+    delta: np.ndarray
+    column: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+
+    @property
+    def size(self) -> int:
+        """Number of implications."""
+        return int(self.delta.size)
+
+    def remapped(self, new_index: np.ndarray, n: int) -> ImpliedBounds:
+        """The implications in another problem's columns (``new_index[j]``, −1: removed).
+
+        An implication whose boolean or column was removed is dropped: a removed boolean
+        is fixed, and a removed column is fixed inside the box the implication was valid
+        for.
+        """
+        d, c = new_index[self.delta], new_index[self.column]
+        keep = (d >= 0) & (c >= 0)
+        return ImpliedBounds(n, d[keep], c[keep], self.lower[keep], self.upper[keep])
+
+
 @dataclass
 class Problem:
     """A model turned into a minimisation of ``xᵀQx + c·x`` (the constant kept apart).
@@ -73,6 +106,9 @@ class Problem:
     """The model's structures (:meth:`milp.model.Model.add_structure`) in this problem's
     column indices. After the presolve (:mod:`milp.bnb.presolve`) a column it removed reads
     −1 in them."""
+    implied: ImpliedBounds | None = None
+    """Implications found by probing the rows (:func:`milp.bnb.structure.detect`), in this
+    problem's columns (None: none looked for)."""
 
     @property
     def n(self) -> int:
@@ -136,6 +172,7 @@ class Problem:
             self.priority,
             row_scale=self.row_scale,
             structures=self.structures,
+            implied=self.implied,
         )
 
 

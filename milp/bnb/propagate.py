@@ -41,6 +41,15 @@ TAIL_SHRINK = 0.6
 _INT_SLACK = 1e-6
 
 
+def _ranges(starts: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """The concatenation of ``arange(s, s + l)`` for each pair."""
+    total = int(lengths.sum())
+    if total == 0:
+        return np.zeros(0, dtype=np.int64)
+    offsets = np.cumsum(lengths) - lengths
+    return np.repeat(starts - offsets, lengths) + np.arange(total)
+
+
 @dataclass
 class Propagated:
     """The outcome at a node: infeasible, or the integer columns whose bounds moved."""
@@ -102,10 +111,27 @@ class Propagator:
             region_delta.append(deltas[present])
             region_lo.append(bx[:-1][present])
             region_hi.append(bx[1:][present])
-        self.region_x = np.concatenate(region_x) if region_x else np.zeros(0, np.int64)
-        self.region_delta = np.concatenate(region_delta) if region_x else np.zeros(0, np.int64)
-        self.region_lo = np.concatenate(region_lo) if region_x else np.zeros(0)
-        self.region_hi = np.concatenate(region_hi) if region_x else np.zeros(0)
+        implied = problem.implied
+        if implied is not None and implied.size:
+            if implied.n != problem.n:
+                raise ValueError(f"Problem.implied is over {implied.n} columns, the problem "
+                                 f"has {problem.n}: remap it (ImpliedBounds.remapped)")
+            region_x.append(implied.column)
+            region_delta.append(implied.delta)
+            region_lo.append(implied.lower)
+            region_hi.append(implied.upper)
+        # A region (δ = 1 puts x in [lo, hi]) is checked when x's bounds move: the entries
+        # sorted by x, with each column's range, so a round reads only the moved columns'.
+        region_x = np.concatenate(region_x) if region_x else np.zeros(0, np.int64)
+        order = np.argsort(region_x, kind="stable")
+        self.region_x = region_x[order]
+        self.region_delta = (np.concatenate(region_delta)[order] if region_x.size
+                             else np.zeros(0, np.int64))
+        self.region_lo = np.concatenate(region_lo)[order] if region_x.size else np.zeros(0)
+        self.region_hi = np.concatenate(region_hi)[order] if region_x.size else np.zeros(0)
+        self.region_ptr = np.searchsorted(self.region_x, np.arange(self.n + 1))
+        self.region_cols = np.zeros(self.n, dtype=bool)
+        self.region_cols[self.region_x] = True
 
     def _activity(
         self, lower: np.ndarray, upper: np.ndarray
@@ -169,6 +195,39 @@ class Propagator:
         nmax[rows] = np.add.reduceat(inf_max.astype(np.int64), seg)
         return rows, sub
 
+    def _regions(
+        self,
+        lo: np.ndarray,
+        hi: np.ndarray,
+        new_lo: np.ndarray,
+        new_hi: np.ndarray,
+        pending: np.ndarray | None,
+    ) -> np.ndarray:
+        """Fix to 0 (in ``new_hi``) each δ whose region misses its column's new bounds.
+
+        Checks the columns whose bounds this round moved (lo, hi → new_lo, new_hi) and the
+        ``pending`` ones (None: every column); returns the columns of the δs it moved, whose
+        own regions the next round checks.
+        """
+        if pending is None:
+            ent = slice(None)
+        else:
+            check = pending | (new_lo != lo) | (new_hi != hi)
+            cols = np.flatnonzero(check & self.region_cols)
+            starts = self.region_ptr[cols]
+            lengths = self.region_ptr[cols + 1] - starts
+            ent = _ranges(starts, lengths)
+        x = self.region_x[ent]
+        x_lo, x_hi = new_lo[x], new_hi[x]
+        with np.errstate(invalid="ignore"):
+            slack = self.tol * np.maximum(1.0, np.maximum(np.abs(x_lo), np.abs(x_hi)))
+            outside = (self.region_hi[ent] < x_lo - slack) | (self.region_lo[ent] > x_hi + slack)
+        out_deltas = self.region_delta[ent][outside]
+        moved = np.zeros(self.n, dtype=bool)
+        moved[out_deltas[new_hi[out_deltas] > 0.0]] = True
+        new_hi[out_deltas] = np.minimum(new_hi[out_deltas], 0.0)
+        return moved
+
     def run(
         self,
         lower: np.ndarray,
@@ -185,12 +244,15 @@ class Propagator:
         empty = np.zeros(0, dtype=np.int64)
         if not self.enabled:
             return Propagated(False, empty, lo0, hi0)
+        # The columns whose regions are yet to be checked against their bounds (None: all).
+        pending: np.ndarray | None = None
         if start is None:
             lo, hi = lower.copy(), upper.copy()
             sub = np.arange(self.a.size)
         else:
             lo, hi = np.maximum(lower, start[0]), np.minimum(upper, start[1])
             moved_cols = (lo != start[0]) | (hi != start[1])
+            pending = moved_cols.copy()
             dirty_rows = np.zeros(self.m, dtype=bool)
             dirty_rows[self.row[moved_cols[self.col]]] = True
             sub = np.flatnonzero(dirty_rows[self.row])
@@ -258,11 +320,7 @@ class Propagator:
             keep_lo = cont & ~(new_lo > lo + margin)
             new_lo[keep_lo] = lo[keep_lo]
             if self.region_x.size:
-                x_lo, x_hi = new_lo[self.region_x], new_hi[self.region_x]
-                slack = self.tol * np.maximum(1.0, np.maximum(np.abs(x_lo), np.abs(x_hi)))
-                outside = (self.region_hi < x_lo - slack) | (self.region_lo > x_hi + slack)
-                out_deltas = self.region_delta[outside]
-                new_hi[out_deltas] = np.minimum(new_hi[out_deltas], 0.0)
+                pending = self._regions(lo, hi, new_lo, new_hi, pending)
             if np.any(new_lo > new_hi + self.tol * np.maximum(1.0, np.abs(new_hi))):
                 return Propagated(True, empty, lo0, hi0)
             new_lo = np.minimum(new_lo, new_hi)  # a continuous crossing within tolerance

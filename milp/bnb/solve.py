@@ -7,15 +7,18 @@ import math
 import time
 from typing import Any
 
+import numpy as np
+
 from ..model import Model
 from ..relax import LPRelaxation, QPRelaxation, make_lp_backend
 from ..result import SolveResult, relative_gap
 from .cuts import SecantCuts, add_root_cuts
 from .options import BnbOptions, option_names
 from .presolve import presolve
-from .problem import Problem, build_problem
+from .problem import ImpliedBounds, Problem, build_problem
 from .report import EventLog, Progress
 from .search import Outcome, Search
+from .structure import detect
 
 
 def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> SolveResult:
@@ -67,9 +70,17 @@ def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> 
     opts = _options(options, overrides)
     start = time.perf_counter()
     original = problem = build_problem(model, opts.int_tol)
+    has_hints = problem.priority is not None or bool(problem.structures)
+    if not opts.hints and has_hints:
+        problem = dataclasses.replace(problem, priority=None, structures=[])
+        has_hints = False
+    detected = None
+    if opts.detect_structure or (opts.detect_structure is None and not has_hints):
+        problem, detected = detect(problem, opts.feas_tol)
     reduction = presolve(problem, opts.feas_tol) if opts.presolve else None
     if reduction is not None:
-        problem = reduction.problem
+        problem = _with_implications_remapped(reduction.problem, problem.implied,
+                                              reduction.columns, problem.n)
     cuts = None
     if opts.cuts and not problem.is_quadratic:
         deadline = None if opts.time_limit is None else start + opts.time_limit
@@ -99,6 +110,13 @@ def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> 
             root_lp_bound=problem.to_model_sense(cuts.bound_before),
             root_bound_after_cuts=problem.to_model_sense(cuts.bound_after),
         )
+    if detected is not None:
+        out.stats.update(
+            structure_probes=detected.probes,
+            structure_fixed_to_zero=detected.fixed_to_zero,
+            structure_implications=detected.implications,
+            structure_priority_groups=detected.priority_groups,
+        )
     if reduction is not None:
         out.x = reduction.expand(out.x)
         if "pool" in out.stats:
@@ -108,6 +126,18 @@ def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> 
     if opts.check and result.x is not None:
         model.check(result.x, tol=opts.feas_tol, int_tol=opts.int_tol)
     return result
+
+
+def _with_implications_remapped(
+    reduced: Problem, implied: ImpliedBounds | None, columns: np.ndarray, n: int
+) -> Problem:
+    """The presolved problem with the implications in its own columns (``columns[k]`` is
+    the original index of its column k)."""
+    if implied is None:
+        return reduced
+    new_index = np.full(n, -1, dtype=np.int64)
+    new_index[columns] = np.arange(columns.size)
+    return dataclasses.replace(reduced, implied=implied.remapped(new_index, columns.size))
 
 
 def _options(options: BnbOptions | None, overrides: dict[str, Any]) -> BnbOptions:
