@@ -18,6 +18,7 @@ from typing import Any
 
 from .errors import MilpError, SolutionViolationError, SolverError
 from .model import Model
+from .result import SolveResult
 
 PROG = "python -m milp"
 
@@ -168,29 +169,57 @@ def _fmt(v: float | None) -> str:
     return f"{v:.10g}"
 
 
+def solve_file(
+    path: str,
+    *,
+    oracle: bool = False,
+    time_limit: float | None = None,
+    node_limit: int | None = None,
+    gap: float = 0.0,
+    log: str | None = None,
+    **options: Any,
+) -> tuple[Model, SolveResult]:
+    """Read an MPS file and solve it as ``python -m milp solve`` does.
+
+    Parameters
+    ----------
+    path : str
+        The MPS file (fixed or free, optionally ``.gz``).
+    oracle : bool
+        Solve with :func:`milp.oracle.solve` (scipy/HiGHS) instead of :func:`milp.bnb.solve`.
+    time_limit, node_limit, gap, log
+        As the command's ``--time-limit``, ``--node-limit``, ``--gap`` and ``--log``.
+    **options
+        Further :class:`milp.bnb.BnbOptions` fields (the branch-and-bound only).
+
+    Returns
+    -------
+    (Model, SolveResult)
+        The model read and the result. The solvers' own printing goes to stderr.
+    """
+    model = _read(path)
+    # stdout carries only the answer (one JSON object with --json); OSQP 1.1 prints
+    # "Polishing not needed ..." through Python's stdout even with verbose=False.
+    with contextlib.redirect_stdout(sys.stderr):
+        if oracle:
+            from .oracle import solve as oracle_solve
+
+            result = oracle_solve(model, time_limit=time_limit, rel_gap=gap)
+        else:
+            from .bnb import solve
+
+            result = solve(model, time_limit=time_limit, node_limit=node_limit,
+                           rel_gap=gap, log=log, **options)
+    return model, result
+
+
 def _run_solve(args: argparse.Namespace) -> int:
     if args.oracle and args.node_limit is not None:
         raise _UsageError("--node-limit is not available with --oracle")
     if args.oracle and args.log is not None:
         raise _UsageError("--log is not available with --oracle (it logs the branch-and-bound)")
-    model = _read(args.file)
-    # stdout carries only the answer (one JSON object with --json); OSQP 1.1 prints
-    # "Polishing not needed ..." through Python's stdout even with verbose=False.
-    with contextlib.redirect_stdout(sys.stderr):
-        if args.oracle:
-            from .oracle import solve as oracle_solve
-
-            result = oracle_solve(model, time_limit=args.time_limit, rel_gap=args.gap)
-        else:
-            from .bnb import solve
-
-            result = solve(
-                model,
-                time_limit=args.time_limit,
-                node_limit=args.node_limit,
-                rel_gap=args.gap,
-                log=args.log,
-            )
+    model, result = solve_file(args.file, oracle=args.oracle, time_limit=args.time_limit,
+                               node_limit=args.node_limit, gap=args.gap, log=args.log)
     if args.json:
         print(json.dumps(result.to_json(model.column_names), allow_nan=False))
         return 0

@@ -56,6 +56,12 @@ PRIORITY_GROUP_MAX = 16
 PRIORITY_GROUPS_MAX = 32
 #: Probes are run this many entries (scenarios × columns) at a time, to bound memory.
 CHUNK_ENTRIES = 2_000_000
+#: ... and at most this many nonzeros read in their first round per chunk.
+CHUNK_WORK = 1_000_000
+#: Step 1 is skipped when its probes' first rounds would read more than this many times
+#: the matrix's nonzeros (dense rows shared by many members: MIPLIB mod010 would read 670
+#: times its nonzeros, the paper's models read about once theirs).
+WORK_PER_NONZERO_MAX = 50
 #: A continuous column's implied bound is kept if it cuts at least this share of the
 #: column's root width (smaller moves rarely separate a node's box from it).
 KEEP_SHARE = 1e-3
@@ -262,6 +268,18 @@ def _group_rows(problem: Problem) -> tuple[np.ndarray, np.ndarray]:
     return row, size
 
 
+def _first_round_work(rows: _Rows, members: np.ndarray, skip: np.ndarray) -> np.ndarray:
+    """For each member, the nonzeros its probe's first round reads (its rows' lengths)."""
+    csc = rows.csc
+    starts = csc.indptr[members]
+    lengths = csc.indptr[members + 1] - starts
+    r = csc.indices[_ranges(starts, lengths)]
+    owner = np.repeat(np.arange(members.size), lengths)
+    row_len = np.diff(rows.csr.indptr)
+    return np.bincount(owner, np.where(r != skip[owner], row_len[r], 0),
+                       members.size).astype(np.int64)
+
+
 def implications(
     problem: Problem, feas_tol: float, lower: np.ndarray, upper: np.ndarray
 ) -> tuple[ImpliedBounds, np.ndarray, int]:
@@ -277,14 +295,26 @@ def implications(
     members = np.flatnonzero((group_row >= 0) & (upper > 0.5) & (lower < 0.5))
     if members.size == 0:
         return none, np.zeros(0, dtype=np.int64), 0
+    skip_of = np.where(group_size > PRIORITY_GROUP_MAX, group_row, -1)
+    work = _first_round_work(rows, members, skip_of[members])
+    if work.sum() > WORK_PER_NONZERO_MAX * max(1, rows.csr.nnz):
+        return none, np.zeros(0, dtype=np.int64), 0
     width = upper - lower
     threshold = np.where(rows.is_int, 0.5,
                          KEEP_SHARE * np.where(np.isfinite(width), width, np.inf))
-    chunk = max(1, CHUNK_ENTRIES // max(n, rows.m))
+    per_chunk = max(1, CHUNK_ENTRIES // max(n, rows.m))
+    # Chunk boundaries: at most per_chunk probes and CHUNK_WORK first-round nonzeros each.
+    bounds, begin, acc = [], 0, 0
+    for k, w in enumerate(work.tolist()):
+        if k > begin and (k - begin >= per_chunk or acc + w > CHUNK_WORK):
+            bounds.append((begin, k))
+            begin, acc = k, 0
+        acc += w
+    bounds.append((begin, members.size))
     failed, parts = [], []
-    for start in range(0, members.size, chunk):
-        cols = members[start:start + chunk]
-        skip = np.where(group_size[cols] > PRIORITY_GROUP_MAX, group_row[cols], -1)
+    for begin, end in bounds:
+        cols = members[begin:end]
+        skip = skip_of[cols]
         out = probe_ones(rows, lower, upper, cols, skip)
         failed.append(cols[out.infeasible])
         ok = np.flatnonzero(~out.infeasible)
