@@ -309,7 +309,9 @@ def test_one_hot_group_branching(one_hot):
 def test_one_hot_log_names_the_group_row():
     m, _ = one_hot_model()
     buf = io.StringIO()
-    solve(m, one_hot=True, heuristics=False, log=buf, gomory_cuts=False)  # a tree, not cuts
+    # A tree, not cuts; no derived priorities, so the groups are split in halves (d..d=0).
+    solve(m, one_hot=True, heuristics=False, log=buf, gomory_cuts=False,
+          detect_structure=False)
     events = read_event_log(buf.getvalue())
     split = [e for e in events if e["event"] == "branched"]
     assert split and all(e["variable"].startswith("one_of_4_slot") for e in split)

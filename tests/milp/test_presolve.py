@@ -154,7 +154,9 @@ def test_random_milps_same_optimum_and_verdict_with_and_without_presolve_and_ora
         oracle = oracle_solve(m)
         off = solve(m, presolve=False)
         for backend in ("linprog", "highspy"):
-            on = solve(m, backend=backend)
+            # Without the structure detection, which fixes some members before the presolve
+            # (milp/bnb/structure.py): the presolve's own counts are compared.
+            on = solve(m, backend=backend, detect_structure=False)
             assert on.status == off.status == oracle.status, (seed, backend)
             if oracle.status == "optimal":
                 assert same_value(on.objective, oracle.objective), (seed, backend)
@@ -355,7 +357,7 @@ def test_probing_fixes_a_member_whose_choice_is_infeasible_only_through_the_grou
     # The reduced group is d0 + d1 = 1.
     assert [list(red.columns[g.members]) for g in red.problem.groups] == [[0, 1]]
     assert red.problem.group_of.tolist() == [0, 0, -1, -1]
-    r = solve(m)
+    r = solve(m, detect_structure=False)  # the presolve's probing, not the detection's
     assert r.status == "optimal" and r.x[2] == 0.0
     assert r.objective == pytest.approx(oracle_solve(m).objective, rel=1e-9)
     assert r.objective == pytest.approx(8.0, rel=1e-9)  # d0 = 1, x = 3

@@ -336,3 +336,24 @@ def test_priorities_need_a_few_small_groups():
     m.set_objective(LinExpr.sum(m.var(f"d{g}_0") for g in range(40)))
     p = build_problem(m, INT_TOL)
     assert group_priorities(p, FEAS_TOL, p.lower, p.upper) is None
+
+
+def test_the_derived_priorities_decide_the_components_first(tmp_path):
+    """From the file, the search branches on pick_a (the group whose members fix region
+    booleans) before pick_b, one child per member, as with the modeller's priorities."""
+    import io
+
+    from milp.bnb import read_event_log
+
+    model, _ = components_model()
+    buf = io.StringIO()
+    r = solve(from_file(model, tmp_path), progress_interval=None, log=buf, heuristics=False,
+              cuts=False)
+    assert r.status == "optimal"
+    branched = [e["variable"] for e in read_event_log(buf.getvalue())
+                if e["event"] == "branched"]
+    assert branched and branched[0] == "pick_a"
+    groups = [v for v in branched if v in ("pick_a", "pick_b")]
+    assert groups == sorted(groups)  # every pick_a split comes before any pick_b split
+    members = [e["change"] for e in read_event_log(buf.getvalue()) if e["node"] != "0"]
+    assert any(c.endswith("=1 (pick_a)") for c in members)
