@@ -37,6 +37,9 @@ MAX_ROUNDS = 20
 #: Propagation stops after a round that fixed nothing integer and shrank no continuous
 #: domain by this share of its width.
 TAIL_SHRINK = 0.6
+#: Up to this many regions (piecewise-linear records and implications) are all checked in
+#: every round; beyond, only those of the columns whose bounds moved.
+REGIONS_CHECKED_WHOLE = 4096
 #: A new integer bound is taken if it moves by at least this much after rounding.
 _INT_SLACK = 1e-6
 
@@ -202,14 +205,16 @@ class Propagator:
         new_lo: np.ndarray,
         new_hi: np.ndarray,
         pending: np.ndarray | None,
-    ) -> np.ndarray:
+    ) -> np.ndarray | None:
         """Fix to 0 (in ``new_hi``) each δ whose region misses its column's new bounds.
 
         Checks the columns whose bounds this round moved (lo, hi → new_lo, new_hi) and the
-        ``pending`` ones (None: every column); returns the columns of the δs it moved, whose
-        own regions the next round checks.
+        ``pending`` ones (None: every column), or every region when they are few; returns
+        the columns of the δs it moved, whose own regions the next round checks (None when
+        the next round checks every region).
         """
-        if pending is None:
+        whole = self.region_x.size <= REGIONS_CHECKED_WHOLE
+        if whole or pending is None:
             ent = slice(None)
         else:
             check = pending | (new_lo != lo) | (new_hi != hi)
@@ -223,6 +228,9 @@ class Propagator:
             slack = self.tol * np.maximum(1.0, np.maximum(np.abs(x_lo), np.abs(x_hi)))
             outside = (self.region_hi[ent] < x_lo - slack) | (self.region_lo[ent] > x_hi + slack)
         out_deltas = self.region_delta[ent][outside]
+        if whole:  # every region is checked again in the next round
+            new_hi[out_deltas] = np.minimum(new_hi[out_deltas], 0.0)
+            return None
         moved = np.zeros(self.n, dtype=bool)
         moved[out_deltas[new_hi[out_deltas] > 0.0]] = True
         new_hi[out_deltas] = np.minimum(new_hi[out_deltas], 0.0)
