@@ -54,8 +54,12 @@ PRIORITY_GROUP_MAX = 16
 #: At most this many groups get priorities: beyond, one-hot rows are a model's fabric
 #: (set partitioning), not a few choices that decide the rest.
 PRIORITY_GROUPS_MAX = 32
+#: Step 2 probes its groups' members (each a full propagation) only while members times
+#: nonzeros stays below this; beyond, the groups are ranked by their distance to the
+#: objective alone (then by size, the smaller first).
+PRIORITY_PROBE_WORK = 50_000_000
 #: Probes are run this many entries (scenarios × columns) at a time, to bound memory.
-CHUNK_ENTRIES = 2_000_000
+CHUNK_ENTRIES = 500_000
 #: ... and at most this many nonzeros read in their first round per chunk.
 CHUNK_WORK = 1_000_000
 #: Step 1 is skipped when its probes' first rounds would read more than this many times
@@ -361,7 +365,9 @@ def group_priorities(
     small = [g for g in problem.groups if 2 <= g.members.size <= PRIORITY_GROUP_MAX]
     if not small or len(small) > PRIORITY_GROUPS_MAX:
         return None
-    propagator = Propagator(problem, feas_tol)
+    probing = (sum(g.members.size for g in small) * problem.data.A.nnz
+               <= PRIORITY_PROBE_WORK)
+    propagator = Propagator(problem, feas_tol) if probing else None
     is_int = np.zeros(problem.n, dtype=bool)
     is_int[problem.int_idx] = True
     free_int = is_int & (lower < upper)
@@ -371,7 +377,7 @@ def group_priorities(
         in_group = np.zeros(problem.n, dtype=bool)
         in_group[g.members] = True
         outside, total = [], []
-        for j in g.members[upper[g.members] > 0.5]:
+        for j in g.members[upper[g.members] > 0.5] if probing else []:
             trial = lower.copy()
             trial[j] = 1.0
             out = propagator.run(trial, upper, start=(lower, upper))
@@ -382,7 +388,7 @@ def group_priorities(
             total.append(int(np.count_nonzero(fixed)))
         near = float(np.min(distance[g.members]))
         keys.append((-float(np.mean(outside)) if outside else 0.0, near,
-                     -float(np.mean(total)) if total else 0.0))
+                     -float(np.mean(total)) if total else float(g.members.size)))
     order = sorted(range(len(small)), key=lambda i: keys[i])
     priority = np.zeros(problem.n, dtype=np.int64)
     for rank, i in enumerate(order):

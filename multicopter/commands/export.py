@@ -5,6 +5,13 @@ solver; the paper's column names, each row's provenance and each column's descri
 comments), ``.lp`` or ``.lp.gz`` (CPLEX LP, the same model as algebra a person can read) or
 ``.npz`` (numpy arrays: A in CSR parts, row bounds, g, column bounds, integrality, names, and
 the pure A x <= b form of eq. 10).
+
+A file holds the rows, not the hints the in-process model hands our branch-and-bound (the
+branching priorities on the component booleans and the records of the piecewise-linear
+approximations). ``python -m milp solve FILE.mps`` finds that structure in the rows themselves
+(one-hot groups ranked for branching, implications found by probing: milp/bnb/structure.py)
+and proves the optimum of every paper model from its file alone, the 9 designs and the other
+objectives, in each layout (benchmarks/paper_from_mps.py, recorded in benchmarks/README.md).
 """
 
 from __future__ import annotations
