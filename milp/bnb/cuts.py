@@ -33,6 +33,7 @@ import scipy.sparse as sp
 
 from ..relax import BACKENDS, LPData, make_lp_backend
 from .gomory import gomory_cuts
+from .mir import MirSeparator
 from .problem import Problem
 
 #: Separation rounds at the root.
@@ -50,6 +51,11 @@ GOMORY_TRIAL = 10
 #: GMI separation stops after a round whose cuts raise the root bound by less than this
 #: (relative); if all of them together raised it by less, they are all dropped.
 GOMORY_MIN_GAIN = 1e-6
+#: At most this many c-MIR cuts per round (:mod:`milp.bnb.mir`).
+MIR_PER_ROUND = 100
+#: The first c-MIR round tries this many base rows: a trial; if its cuts do not raise the
+#: root bound (GOMORY_MIN_GAIN), no more are separated and none is kept.
+MIR_TRIAL_ROWS = 10
 #: A cut counts as binding at the root's last LP within this (relative) slack.
 BINDING_TOL = 1e-6
 
@@ -86,6 +92,10 @@ class RootCuts:
     """How many of ``cuts`` are GMI cuts (the rest are covers)."""
     gomory_dropped: int = 0
     """GMI cuts separated but dropped at the end, slack at the root's last LP."""
+    mir: int = 0
+    """How many of ``cuts`` are c-MIR cuts (:mod:`milp.bnb.mir`)."""
+    mir_dropped: int = 0
+    """c-MIR cuts separated but dropped at the end, slack at the root's last LP."""
 
 
 def _knapsacks(problem: Problem) -> list[_Knapsack]:
@@ -174,6 +184,7 @@ def add_root_cuts(
     deadline: float | None,
     int_tol: float,
     gomory: bool = True,
+    mir: bool = True,
 ) -> RootCuts:
     """Run the root cut loop; the problem with its cuts appended.
 
@@ -196,6 +207,10 @@ def add_root_cuts(
     """
     sacks = _knapsacks(problem)
     data = problem.data
+    is_int_mask = np.zeros(problem.n, dtype=bool)
+    is_int_mask[problem.int_idx] = True
+    mirs = (MirSeparator(data.A, data.row_lower, data.row_upper, problem.lower, problem.upper,
+                         is_int_mask) if mir else None)
     gomory = gomory and hasattr(BACKENDS.get(backend), "tableau")
     is_int = np.zeros(problem.n, dtype=bool)
     is_int[problem.int_idx] = True
@@ -205,16 +220,19 @@ def add_root_cuts(
     added = 0
     rounds = 0
     seen: set[bytes] = set()
-    if not sacks and not gomory:
+    if not sacks and not gomory and mirs is None:
         return RootCuts(problem, 0, 0, 0, first, last)
     lp = make_lp_backend(backend, data)
     rows_idx, rows_val, rows_rhs = [], [], []
     is_gomory: list[bool] = []
+    is_mir: list[bool] = []
     x_last = None  # the LP point over all rows added so far, once known
     gomory_sent = False  # the last round added GMI cuts
     trial = None  # before the first GMI round: (rows, basis token, cuts so far, LP point)
     dropped_trial = 0
     before_gomory = math.nan  # the root bound before the first GMI cuts
+    mir_trial = False  # the last round was the first to add c-MIR cuts
+    mir_useless = False  # that round did not move the bound: no c-MIR cut is kept
     for round_no in range(MAX_ROUNDS):
         if deadline is not None and time.perf_counter() >= deadline:
             break
@@ -227,17 +245,26 @@ def add_root_cuts(
         last = r.objective
         x_last = r.x
         history.append(last)
-        if gomory_sent and last - history[-2] <= GOMORY_MIN_GAIN * max(1.0, abs(last)):
+        stalled = len(history) > 1 and last - history[-2] <= GOMORY_MIN_GAIN * max(1.0,
+                                                                                 abs(last))
+        if mir_trial and stalled:
+            # The first c-MIR round did not move the bound (the paper's big-M models): no
+            # more are separated, and none is kept.
+            mirs, mir_useless = None, True
+        mir_trial = False
+        if gomory_sent and stalled:
             gomory = False  # they no longer move the bound
             if trial is not None:
                 # The first GMI round did not move the bound (big-M models: the paper's
                 # never do). Take its rows back out, with the basis from before them, so
-                # the tree's LPs do not carry them; that round's covers go back in.
+                # the tree's LPs do not carry them; that round's covers go back in (its
+                # c-MIR cuts too, unless they were judged useless with it).
                 m_before, token, kept, x_before = trial
                 lp.truncate_rows(m_before, token)
-                back = [i for i in range(kept, len(rows_idx)) if not is_gomory[i]]
+                back = [i for i in range(kept, len(rows_idx))
+                        if not is_gomory[i] and not (mir_useless and is_mir[i])]
                 dropped_trial = len(rows_idx) - kept - len(back)
-                for lst in (rows_idx, rows_val, rows_rhs, is_gomory):
+                for lst in (rows_idx, rows_val, rows_rhs, is_gomory, is_mir):
                     lst[kept:] = [lst[i] for i in back]
                 added -= dropped_trial
                 data = _with_rows(problem.data, rows_idx, rows_val, rows_rhs) if rows_idx \
@@ -263,6 +290,14 @@ def add_root_cuts(
             cut = _separate(k, r.x)
             if cut is not None:
                 found.append(cut)
+        n_covers = len(found)
+        if mirs is not None:
+            first_mir = not any(is_mir)
+            # The first round is a trial over a few base rows: cheap where nothing rounds.
+            mir_found = mirs.separate(r.x, MIR_PER_ROUND,
+                                      MIR_TRIAL_ROWS if first_mir else None)
+            mir_trial = first_mir and bool(mir_found)
+            found += mir_found
         covers = len(found)
         if gomory and round_no < GOMORY_ROUNDS:
             if math.isnan(before_gomory) and hasattr(lp, "truncate_rows"):
@@ -287,6 +322,7 @@ def add_root_cuts(
             rows_val.append(cut[1])
             rows_rhs.append(cut[2])
             is_gomory.append(number >= covers)
+            is_mir.append(n_covers <= number < covers)
             new += 1
         if new == 0:
             break
@@ -299,7 +335,7 @@ def add_root_cuts(
     if added == 0:
         return RootCuts(problem, 0, rounds, lps, first, last, lp if lps else None, 0,
                         dropped_trial)
-    if not any(is_gomory):
+    if not any(is_gomory) and not any(is_mir):
         # The backend holds the cuts and the last basis: a warm start for the search's root.
         return RootCuts(dataclasses.replace(problem, data=data), added, rounds, lps, first,
                         last, lp, 0, dropped_trial)
@@ -316,23 +352,31 @@ def add_root_cuts(
     kept_gomory = []
     covers_idx = []
     for i, gmi in enumerate(is_gomory):
-        if not gmi:
+        if is_mir[i]:
+            # c-MIR cuts are sparse (the support of a few rows): propagated like covers, but
+            # only those binding at the root's last LP are kept, as for GMI cuts.
+            if not mir_useless and (x_last is None or _binding(rows_idx[i], rows_val[i],
+                                                               rows_rhs[i], x_last)):
+                covers_idx.append(i)
+        elif not gmi:
             covers_idx.append(i)
         elif not useless and (
             x_last is None or _binding(rows_idx[i], rows_val[i], rows_rhs[i], x_last)
         ):
             kept_gomory.append(i)
     order = covers_idx + kept_gomory
-    dropped = len(is_gomory) - len(covers_idx) - len(kept_gomory) + dropped_trial
+    kept_mir = sum(is_mir[i] for i in covers_idx)
+    mir_dropped = sum(is_mir) - kept_mir
+    dropped = sum(is_gomory) - len(kept_gomory) + dropped_trial
     if not order:
-        return RootCuts(problem, 0, rounds, lps, first, last, None, 0, dropped)
+        return RootCuts(problem, 0, rounds, lps, first, last, None, 0, dropped, 0, mir_dropped)
     final = _with_rows(problem.data, [rows_idx[i] for i in order],
                        [rows_val[i] for i in order], [rows_rhs[i] for i in order])
     new_problem = dataclasses.replace(
         problem, data=final, propagated_rows=problem.data.m + len(covers_idx)
     )
     return RootCuts(new_problem, len(order), rounds, lps, first, last, None, len(kept_gomory),
-                    dropped)
+                    dropped, kept_mir, mir_dropped)
 
 
 def _binding(idx: np.ndarray, val: np.ndarray, rhs: float, x: np.ndarray) -> bool:

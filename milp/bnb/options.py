@@ -65,6 +65,10 @@ class BnbOptions:
         With ``cuts``: Gomory mixed-integer cuts from the root LP's tableau in
         the same rounds (see :mod:`milp.bnb.gomory`); needs a backend that gives
         its tableau (``highspy``), and is skipped with ``linprog``.
+    mir_cuts : bool
+        With ``cuts``: complemented mixed-integer rounding cuts from the rows and their
+        aggregations, with variable bounds substituted (see :mod:`milp.bnb.mir`), in the
+        same rounds.
     secant_cuts : bool
         At every node, the secant rows of the convex (or concave) piecewise-
         linear approximations the model records, where the LP point violates
@@ -121,6 +125,7 @@ class BnbOptions:
     presolve: bool = True
     cuts: bool = True
     gomory_cuts: bool = True
+    mir_cuts: bool = True
     secant_cuts: bool = True
     hints: bool = True
     detect_structure: bool | None = None

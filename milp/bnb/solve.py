@@ -84,7 +84,8 @@ def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> 
     cuts = None
     if opts.cuts and not problem.is_quadratic:
         deadline = None if opts.time_limit is None else start + opts.time_limit
-        cuts = add_root_cuts(problem, opts.backend, deadline, opts.int_tol, opts.gomory_cuts)
+        cuts = add_root_cuts(problem, opts.backend, deadline, opts.int_tol, opts.gomory_cuts,
+                             opts.mir_cuts)
         problem = cuts.problem
     relaxation = _relaxation(problem, opts, cuts.backend if cuts is not None else None)
     events = EventLog(opts.log) if opts.log is not None else None
@@ -103,9 +104,11 @@ def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> 
     if cuts is not None:
         out.lp_solves += cuts.lp_solves
         out.stats.update(
-            cover_cuts=cuts.cuts - cuts.gomory,
+            cover_cuts=cuts.cuts - cuts.gomory - cuts.mir,
             gomory_cuts=cuts.gomory,
             gomory_cuts_dropped=cuts.gomory_dropped,
+            mir_cuts=cuts.mir,
+            mir_cuts_dropped=cuts.mir_dropped,
             cut_rounds=cuts.rounds,
             root_lp_bound=problem.to_model_sense(cuts.bound_before),
             root_bound_after_cuts=problem.to_model_sense(cuts.bound_after),

@@ -310,7 +310,7 @@ def test_one_hot_log_names_the_group_row():
     m, _ = one_hot_model()
     buf = io.StringIO()
     # A tree, not cuts; no derived priorities, so the groups are split in halves (d..d=0).
-    solve(m, one_hot=True, heuristics=False, log=buf, gomory_cuts=False,
+    solve(m, one_hot=True, heuristics=False, log=buf, gomory_cuts=False, mir_cuts=False,
           detect_structure=False)
     events = read_event_log(buf.getvalue())
     split = [e for e in events if e["event"] == "branched"]
