@@ -56,6 +56,10 @@ MIR_PER_ROUND = 100
 #: The first c-MIR round tries this many base rows: a trial; if its cuts do not raise the
 #: root bound (GOMORY_MIN_GAIN), no more are separated and none is kept.
 MIR_TRIAL_ROWS = 10
+#: c-MIR separation stops after two rounds that each raised the root bound by less than
+#: this share of what all rounds together raised it (the tail, where each round costs as
+#: much as the first and gains little).
+MIR_TAIL = 0.01
 #: A cut counts as binding at the root's last LP within this (relative) slack.
 BINDING_TOL = 1e-6
 
@@ -232,6 +236,7 @@ def add_root_cuts(
     dropped_trial = 0
     before_gomory = math.nan  # the root bound before the first GMI cuts
     mir_trial = False  # the last round was the first to add c-MIR cuts
+    mir_sent = False  # the last round added c-MIR cuts
     mir_useless = False  # that round did not move the bound: no c-MIR cut is kept
     for round_no in range(MAX_ROUNDS):
         if deadline is not None and time.perf_counter() >= deadline:
@@ -251,6 +256,10 @@ def add_root_cuts(
             # The first c-MIR round did not move the bound (the paper's big-M models): no
             # more are separated, and none is kept.
             mirs, mir_useless = None, True
+        elif mir_sent and len(history) > 2 and (
+                history[-2] - history[-3] < MIR_TAIL * (history[-2] - history[0])) and (
+                last - history[-2] < MIR_TAIL * (last - history[0])):
+            mirs = None  # the tail: each round of them gains little of what all gained
         mir_trial = False
         if gomory_sent and stalled:
             gomory = False  # they no longer move the bound
@@ -297,6 +306,7 @@ def add_root_cuts(
             mir_found = mirs.separate(r.x, MIR_PER_ROUND,
                                       MIR_TRIAL_ROWS if first_mir else None)
             mir_trial = first_mir and bool(mir_found)
+            mir_sent = bool(mir_found)
             found += mir_found
         covers = len(found)
         if gomory and round_no < GOMORY_ROUNDS:

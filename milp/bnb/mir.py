@@ -180,6 +180,7 @@ class MirSeparator:
         with np.errstate(invalid="ignore"):
             slack_u = (ru - act) / np.maximum(1.0, np.abs(np.where(np.isfinite(ru), ru, 0.0)))
             slack_l = (act - rl) / np.maximum(1.0, np.abs(np.where(np.isfinite(rl), rl, 0.0)))
+        self.slack_u, self.slack_l = slack_u, slack_l  # inf where the side is absent
         # A row can give a cut through its integers or its variable bounds' binaries.
         has_int = np.bincount(np.repeat(np.arange(A.shape[0]), np.diff(A.indptr)),
                               self.rounds_through[A.indices], A.shape[0]) > 0
@@ -240,16 +241,21 @@ class MirSeparator:
                 return None
             a_j = coef[j]
             s, e = self.At.indptr[j], self.At.indptr[j + 1]
+            # Add t·(row r) with t = −a_j / b, so that x_j cancels: its upper side for t > 0,
+            # its lower side for t < 0 (an equality has both). Of the rows that can, the one
+            # tightest at x (a slack row only weakens the sum).
+            best_row = None
             for r, b in zip(self.At.indices[s:e].tolist(), self.At.data[s:e].tolist(),
                             strict=True):
                 if r in used or b == 0.0:
                     continue
-                # Add t·(row r) with t = −a_j / b, so that x_j cancels: its upper side for
-                # t > 0, its lower side for t < 0 (an equality has both).
                 t = -a_j / b
+                slack = self.slack_u[r] if t > 0 else self.slack_l[r]
+                if math.isfinite(slack) and (best_row is None or slack < best_row[0]):
+                    best_row = (slack, r, t)
+            if best_row is not None:
+                _, r, t = best_row
                 side = self.ru[r] if t > 0 else self.rl[r]
-                if not math.isfinite(side):
-                    continue
                 new = dict(coef)
                 rs, re_ = self.A.indptr[r], self.A.indptr[r + 1]
                 for k, v in zip(self.A.indices[rs:re_].tolist(),
