@@ -11,10 +11,15 @@ Layout (search, relaxation and reporting kept apart)
 - :mod:`.branching`: most-fractional, pseudo-cost, one-hot group branching.
 - :mod:`.heuristics`: simple rounding, fix-and-solve, fractional diving.
 - :mod:`.propagate`: activity-based bound propagation at every node.
+- :mod:`.structure`: from the rows alone, implications found by probing the one-hot
+  groups' members and branching priorities for the small groups (what a model's hints
+  give, for a model read from a file).
 - :mod:`.presolve`: before the root, the columns propagation and one-hot probing fix and
   the rows that can no longer bind are removed; the search works on what is left.
 - :mod:`.cuts`: extended knapsack cover cuts at the root, and secant cuts at every node.
 - :mod:`.gomory`: Gomory mixed-integer cuts from the root LP's tableau.
+- :mod:`.mir`: complemented mixed-integer rounding cuts from the rows and their
+  aggregations, with variable bounds substituted (flow covers among them).
 - :mod:`.search`: the loop. :mod:`.report`: progress lines and the event log.
 - :mod:`milp.relax`: the LP backends and the safe QP bound.
 

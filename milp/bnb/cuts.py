@@ -1,5 +1,5 @@
-"""Root cutting planes (extended knapsack covers and Gomory mixed-integer cuts) and the
-secant cuts of convex piecewise-linear approximations.
+"""Root cutting planes (extended knapsack covers, c-MIR cuts and Gomory mixed-integer
+cuts) and the secant cuts of convex piecewise-linear approximations.
 
 A row (or one side of it) read as ``Σ w_j y_j <= β`` over binary ``y`` with
 ``w > 0`` (binaries with a negative coefficient are complemented, ``y = 1 −
@@ -13,10 +13,14 @@ as heavy as any item of C, so it can only replace one. Each such cut holds for
 every integer-feasible point, so it is added for the whole tree. The
 separation is the usual greedy one (items by ``(1 − y*_j)/w_j``), made minimal;
 rounds repeat while cuts are violated and the root bound still moves.
-The same rounds read Gomory mixed-integer cuts off the root LP's tableau
-(:mod:`milp.bnb.gomory`). Those are dense: the ones slack at the root's last LP
-are dropped at the end, and bound propagation does not read the ones kept
-(they go last, beyond :attr:`Problem.propagated_rows`).
+The same rounds separate c-MIR cuts from the rows and their aggregations
+(:mod:`milp.bnb.mir`; the first round is a trial over a few base rows, taken back with
+the GMI trial when the bound does not move, and separation stops in the tail where
+rounds gain little; those slack at the root's last LP are dropped at the end) and read
+Gomory mixed-integer cuts off the root LP's tableau (:mod:`milp.bnb.gomory`). Those are
+dense: the ones slack at the root's last LP are dropped at the end, and bound
+propagation does not read the ones kept (they go last, beyond
+:attr:`Problem.propagated_rows`).
 The model itself is never changed: cuts live in the search's LP data only.
 """
 

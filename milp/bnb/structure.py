@@ -8,19 +8,21 @@ carries neither. This module finds what they say from the matrix:
 
 1. **Implications by probing.** Every member δ of a one-hot group (a row
    ``Σ_{i∈G} δ_i = 1`` over binaries, :func:`milp.bnb.problem.find_one_hot_groups`) is
-   set to 1 and the rows are propagated from the root box for a few rounds
-   (:func:`probe_ones`, all members of a chunk at once, vectorised over the nonzeros).
-   A member whose propagation is infeasible is fixed to 0. For the others, every column
-   whose bounds the probe tightened gives an implication ``δ = 1 → l_k <= x_k <= u_k``,
-   kept as a structure of kind ``"implied-bounds"`` (one per column k:
-   ``{"x": k, "deltas": [...], "lower": [...], "upper": [...]}``). Propagation then
-   fixes δ to 0 at any node whose box on x_k misses ``[l_k, u_k]``
-   (:class:`milp.bnb.propagate.Propagator`). This is the piecewise-linear region rule
-   found without the record: a region boolean at 1 puts x in its interval, which no
-   single row says (it takes the two rows of the region's z), but a probe does. The
-   probe of a member of a large group leaves the group's own one-hot row out: it would
-   only fix the siblings to 0 and, through their rows, touch the whole group, and the
-   search knows the siblings' fate from the group already.
+   set to 1 and the rows are propagated from the root box for :data:`PROBE_ROUNDS`
+   rounds (:func:`probe_ones`: the members of a chunk at once, each a scenario with its
+   own box, vectorised over the nonzeros of the rows that moved). A member whose probe
+   is infeasible is fixed to 0. For the others, a column whose bounds the probe
+   tightened beyond what its first round gave gives an implication ``δ = 1 → l_k <= x_k
+   <= u_k`` (:class:`milp.bnb.problem.ImpliedBounds`, ``Problem.implied``): what one row
+   implies, node propagation finds from that row itself. Propagation then fixes δ to 0 at
+   any node whose box on x_k misses ``[l_k, u_k]`` (:class:`milp.bnb.propagate.Propagator`).
+   This is the piecewise-linear region rule found without the record: a region boolean
+   at 1 puts x in its interval, which no single row says (it takes the two rows of the
+   region's z), but a probe of two rounds does. The probe of a member of a large group
+   leaves the group's own one-hot row out: it would only fix the siblings to 0 and,
+   through their rows, touch the whole group, and the search knows the siblings' fate
+   from the group already. Probing is skipped when the probes' first rounds would read
+   more than :data:`WORK_PER_NONZERO_MAX` times the matrix's nonzeros.
 2. **Group priorities.** A one-hot group of at most :data:`PRIORITY_GROUP_MAX`
    members is a choice (a component, in the paper's models) whose decision the rest
    follows. Its members are probed with full propagation (the implications of step 1
@@ -28,7 +30,19 @@ carries neither. This module finds what they say from the matrix:
    member fixes on average, then by how near the group lies to the objective in the
    row graph (columns linked through a shared row), then by the fixings counted with
    the group's own members. The ranks become branching priorities (the most important
-   group highest), which the search treats as a modeller's priorities.
+   group highest), which the search treats as a modeller's priorities: one child per
+   member for a small group, the groups decided first in dives. On the paper's models
+   the propeller comes first (its diameter decides most region booleans), then the
+   group nearer the objective: the battery for flight time and power, the motor for the
+   inertias, which are the formulation's own orders (``BRANCHING_ORDER`` in
+   multicopter/formulation.py); for the time constant and the price, where both are as
+   near, the battery by its fixings (the formulation's order differs there, not the
+   trees' sizes much). More than :data:`PRIORITY_GROUPS_MAX` such groups get no
+   priorities (one-hot rows are then the model's fabric, not a few choices).
+
+The implications are found on the problem before the presolve (whose one-hot probing
+then fixes, through them, what the region rule fixes on the hinted model) and remapped
+to the presolved problem's columns after it (:meth:`ImpliedBounds.remapped`).
 
 Every reduction is primal: a member is fixed to 0 only when setting it to 1 is
 infeasible, and an implication holds for every point of the model (up to the
@@ -63,8 +77,8 @@ CHUNK_ENTRIES = 500_000
 #: ... and at most this many nonzeros read in their first round per chunk.
 CHUNK_WORK = 1_000_000
 #: Step 1 is skipped when its probes' first rounds would read more than this many times
-#: the matrix's nonzeros (dense rows shared by many members: MIPLIB mod010 would read 670
-#: times its nonzeros, the paper's models read about once theirs).
+#: the matrix's nonzeros (dense rows shared by many members, as in MIPLIB mod010; the
+#: paper's models read about their nonzeros once).
 WORK_PER_NONZERO_MAX = 50
 #: A continuous column's implied bound is kept if it cuts at least this share of the
 #: column's root width (smaller moves rarely separate a node's box from it).
