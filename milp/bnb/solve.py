@@ -7,15 +7,18 @@ import math
 import time
 from typing import Any
 
+import numpy as np
+
 from ..model import Model
 from ..relax import LPRelaxation, QPRelaxation, make_lp_backend
 from ..result import SolveResult, relative_gap
 from .cuts import SecantCuts, add_root_cuts
 from .options import BnbOptions, option_names
 from .presolve import Presolved, presolve
-from .problem import Problem, build_problem
+from .problem import ImpliedBounds, Problem, build_problem
 from .report import EventLog, Progress
 from .search import Outcome, Search
+from .structure import detect
 
 
 def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> SolveResult:
@@ -67,15 +70,24 @@ def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> 
     opts = _options(options, overrides)
     start = time.perf_counter()
     original = problem = build_problem(model, opts.int_tol)
+    has_hints = problem.priority is not None or bool(problem.structures)
+    if not opts.hints and has_hints:
+        problem = dataclasses.replace(problem, priority=None, structures=[])
+        has_hints = False
+    detected = None
+    if opts.detect_structure or (opts.detect_structure is None and not has_hints):
+        problem, detected = detect(problem, opts.feas_tol)
     reduction = presolve(problem, opts.feas_tol) if opts.presolve else None
     if reduction is not None and reduction.infeasible:
         return _proven_infeasible(model, problem, reduction, opts, start)
     if reduction is not None:
-        problem = reduction.problem
+        problem = _with_implications_remapped(reduction.problem, problem.implied,
+                                              reduction.columns, problem.n)
     cuts = None
     if opts.cuts and not problem.is_quadratic:
         deadline = None if opts.time_limit is None else start + opts.time_limit
-        cuts = add_root_cuts(problem, opts.backend, deadline, opts.int_tol, opts.gomory_cuts)
+        cuts = add_root_cuts(problem, opts.backend, deadline, opts.int_tol, opts.gomory_cuts,
+                             opts.mir_cuts)
         problem = cuts.problem
     relaxation = _relaxation(problem, opts, cuts.backend if cuts is not None else None)
     events = EventLog(opts.log) if opts.log is not None else None
@@ -94,12 +106,21 @@ def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> 
     if cuts is not None:
         out.lp_solves += cuts.lp_solves
         out.stats.update(
-            cover_cuts=cuts.cuts - cuts.gomory,
+            cover_cuts=cuts.cuts - cuts.gomory - cuts.mir,
             gomory_cuts=cuts.gomory,
             gomory_cuts_dropped=cuts.gomory_dropped,
+            mir_cuts=cuts.mir,
+            mir_cuts_dropped=cuts.mir_dropped,
             cut_rounds=cuts.rounds,
             root_lp_bound=problem.to_model_sense(cuts.bound_before),
             root_bound_after_cuts=problem.to_model_sense(cuts.bound_after),
+        )
+    if detected is not None:
+        out.stats.update(
+            structure_probes=detected.probes,
+            structure_fixed_to_zero=detected.fixed_to_zero,
+            structure_implications=detected.implications,
+            structure_priority_groups=detected.priority_groups,
         )
     if reduction is not None:
         out.x = reduction.expand(out.x)
@@ -121,6 +142,18 @@ def _proven_infeasible(
     stats = reduction.stats(problem)
     out = Outcome("infeasible", None, math.inf, math.inf, 0, 0, reduction.infeasible, stats)
     return _result(problem, out, time.perf_counter() - start)
+
+
+def _with_implications_remapped(
+    reduced: Problem, implied: ImpliedBounds | None, columns: np.ndarray, n: int
+) -> Problem:
+    """The presolved problem with the implications in its own columns (``columns[k]`` is
+    the original index of its column k)."""
+    if implied is None:
+        return reduced
+    new_index = np.full(n, -1, dtype=np.int64)
+    new_index[columns] = np.arange(columns.size)
+    return dataclasses.replace(reduced, implied=implied.remapped(new_index, columns.size))
 
 
 def _options(options: BnbOptions | None, overrides: dict[str, Any]) -> BnbOptions:

@@ -200,10 +200,12 @@ def hard_knapsack(n=30, seed=1) -> Model:
 
 def test_node_limit_status_and_honest_bound():
     m = hard_knapsack()
-    # GMI cuts close this knapsack at the root; the test needs a tree.
-    full = solve(m, gomory_cuts=False)
+    # GMI and c-MIR cuts and the lattice presolve's rounding close this knapsack at the root;
+    # the test needs a tree.
+    tree = {"gomory_cuts": False, "mir_cuts": False, "presolve": False}
+    full = solve(m, **tree)
     assert full.status == "optimal" and full.nodes > 5
-    r = solve(m, node_limit=3, gomory_cuts=False)
+    r = solve(m, node_limit=3, **tree)
     assert r.status == "node_limit" and r.nodes == 3
     assert r.bound >= full.objective - 1e-9  # a valid upper bound (maximising)
     if r.x is not None:
@@ -228,7 +230,8 @@ def test_relative_gap_stops_early_with_a_valid_bound():
 def test_event_log_describes_a_tree(tmp_path):
     path = tmp_path / "tree.tsv"
     m = hard_knapsack(12, seed=2)
-    r = solve(m, log=path, heuristics=False, node_selection="best-bound", gomory_cuts=False)
+    r = solve(m, log=path, heuristics=False, node_selection="best-bound", gomory_cuts=False,
+              mir_cuts=False, presolve=False)
     text = path.read_text()
     assert text.startswith("# milp.bnb node-event log")
     events = read_event_log(text)
@@ -309,9 +312,10 @@ def test_one_hot_group_branching(one_hot):
 def test_one_hot_log_names_the_group_row():
     m, _ = one_hot_model()
     buf = io.StringIO()
-    # A tree: no cuts, and no presolve (it rounds the mass row to 6, which makes the root
-    # relaxation integral).
-    solve(m, one_hot=True, heuristics=False, log=buf, gomory_cuts=False, presolve=False)
+    # A tree: no cuts, no presolve (it rounds the mass row to 6, which makes the root
+    # relaxation integral) and no derived priorities, so the groups are split in halves.
+    solve(m, one_hot=True, heuristics=False, log=buf, gomory_cuts=False, mir_cuts=False,
+          presolve=False, detect_structure=False)
     events = read_event_log(buf.getvalue())
     split = [e for e in events if e["event"] == "branched"]
     assert split and all(e["variable"].startswith("one_of_4_slot") for e in split)
