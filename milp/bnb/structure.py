@@ -58,7 +58,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .problem import ImpliedBounds, Problem
-from .propagate import Propagator
+from .propagate import Propagator, _ranges
 
 #: Rounds of propagation per probe in step 1 (a region boolean reaches x in two: δ to z,
 #: z to x; more rounds cost time and find little the node propagation does not).
@@ -120,15 +120,6 @@ class Detected:
     fixed_to_zero: int = 0
     implications: int = 0
     priority_groups: int = 0
-
-
-def _ranges(starts: np.ndarray, lengths: np.ndarray) -> np.ndarray:
-    """The concatenation of ``arange(s, s + l)`` for each pair."""
-    total = int(lengths.sum())
-    if total == 0:
-        return np.zeros(0, dtype=np.int64)
-    offsets = np.cumsum(lengths) - lengths
-    return np.repeat(starts - offsets, lengths) + np.arange(total)
 
 
 class _Rows:
