@@ -7,7 +7,7 @@ the optima agree (1e-6 relative). Also: the time to assemble the paper-layout mo
 N_a = 8, beside HiGHS reading the same model from an MPS file (the peer that builds the same
 matrices).
 
-    python benchmarks/paper_models.py [--repeat 5] [--quick]
+    python benchmarks/paper_models.py [--repeat 5] [--quick] [--build-only]
 """
 
 from __future__ import annotations
@@ -95,7 +95,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeat", type=int, default=5, help="repetitions per solver (median)")
     ap.add_argument("--quick", action="store_true", help="only the first four models")
     ap.add_argument("--format", default="github", help="tabulate table format")
+    ap.add_argument("--build-only", action="store_true",
+                    help="only the build of the N_a = 8 paper model beside HiGHS's readModel "
+                    "(no solves)")
     args = ap.parse_args(argv)
+    if args.build_only:
+        print(tabulate(assembly(max(args.repeat, 7), "fresh process"),
+                       headers=["what", "size", "ours", "peer", "ours / peer"],
+                       tablefmt=args.format))
+        return 0
     cat, a = paper_catalog(), paper_assumptions()
     # Assembly first, as a command builds its model (`multicopter optimize`, `export`): in a
     # young process. After the 42 solves the same build is measured again: a heap that has

@@ -101,7 +101,10 @@ class _ArrayRows:
                 float(self.upper[r]))
 
     def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        return np.diff(self.indptr), self.indices, self.data, self.lower, self.upper
+        # Copies: a caller may reorder them in place (scipy's sum_duplicates sorts a row's
+        # entries, and with int64 indices it would sort the data but not the stored indices).
+        return (np.diff(self.indptr), self.indices.copy(), self.data.copy(), self.lower.copy(),
+                self.upper.copy())
 
     def all_rows(self) -> Iterator[tuple[list[int], list[float], float, float]]:
         ptr, cols, vals = self.indptr.tolist(), self.indices.tolist(), self.data.tolist()
