@@ -411,6 +411,53 @@ def test_product_alls_write_what_one_call_per_item_writes():
         product_alls(m, good, labels=["a"], provenances=[""])
 
 
+def test_products_write_what_one_call_per_item_writes():
+    def items(model):
+        x = model.add_column("x", -1.0, 2.0)
+        zs = [model.add_column(f"z{i}", -10.0, 10.0) for i in range(3)]
+        ds = deltas_for(model, 3)
+        return [(zs[0], ds[0], 2.0 * x - 1.0), (zs[1], ds[1], 4.0), (zs[2], ds[2], -x)]
+
+    bounds = [None, None, (-3.0, 1.0)]
+    single, batch = Model(), Model()
+    one_by_one = [product(single, z, d, f, label=f"p{i}", provenance=f"eq. {i}", bounds=b,
+                          meta={"equations": (str(i),)})
+                  for i, ((z, d, f), b) in enumerate(zip(items(single), bounds, strict=True))]
+    together = rules.products(batch, items(batch), labels=["p0", "p1", "p2"],
+                              provenances=["eq. 0", "eq. 1", "eq. 2"], bounds=bounds,
+                              meta={"equations": ("0",)})
+    assert [(r.lower, r.upper, list(r.coefficients.items())) for r in batch.rows()] == \
+        [(r.lower, r.upper, list(r.coefficients.items())) for r in single.rows()]
+    assert [r.meta["equations"] for r in single.rows()][:4] == [("0",)] * 4
+    assert {r.meta["equations"] for r in batch.rows()} == {("0",)}
+    assert [(r.rule, r.rows, r.m, r.M, r.sources, r.meta) for r in together] == \
+        [(r.rule, r.rows, r.m, r.M, r.sources, r.meta) for r in one_by_one]
+    with pytest.raises(ModelError, match="one entry each"):
+        rules.products(Model(), [], labels=["a"], provenances=[""])
+
+
+def test_each_table_prints_the_rows_it_writes():
+    """A table's printed forms are its rows: rule 1 as the paper writes it, and the row an
+    application writes is the form with the numbers put in."""
+    assert rules.TABLES["rule 1"].forms() == [
+        "−M·δ + z ≤ 0", "m·δ − z ≤ 0", "−m·δ + z ≤ f(x) − m", "M·δ − z ≤ −f(x) + M"]
+    assert rules.TABLES["rule 4"].forms()[4] == "z + m̃·δᵢ ≤ 0 (one per δᵢ)"
+    assert rules.TABLES["rule 19a"].forms() == ["−f(x) + (ε − m)·δ ≤ −m"]
+    assert rules.TABLES["conditional equality"].forms() == [
+        "lhs − f(x) ≤ M⁺·(n − Σδᵢ)", "lhs − f(x) ≥ m⁻·(n − Σδᵢ)"]
+    assert set(rules.TABLES) == {"rule 1", "rule 4", "rule 19a", "rule 19b",
+                                 "conditional equality", "one-hot", "sum of regions", "tangent",
+                                 "forbidden combination"}
+    # every row a rule writes records a rule that has a table
+    model = Model()
+    x = model.add_column("x", 0.0, 2.0)
+    y = model.add_column("y", -INF, INF)
+    piecewise_linear(model, x, y, cube, 2.0, 3, name="g")
+    rules.tangent_envelope(model, x, model.add_column("w", -INF, INF), cube,
+                           lambda v: 3 * v * v, [1.0], name="t")
+    assert {r.meta["rule"] for r in model.rows()} <= set(rules.TABLES)
+
+
 # ----------------------------------------------------------------------------
 # m and M: interval arithmetic, caller bounds, errors, and the audit record
 # ----------------------------------------------------------------------------
@@ -617,10 +664,10 @@ def test_milp_picks_the_region_and_the_secant_value(g, g_inv, x_max, n):
 
 @pytest.mark.parametrize("eps", [0.01, 0.1])
 def test_piecewise_rows_are_those_of_product_and_the_exclusion_rules(eps):
-    """piecewise_linear writes its rule 1, 19a and 19b rows for every region at once (a
-    second spelling, for speed); they must be the rows product(), nonpositive_implies_off()
-    and nonnegative_implies_off() write for the same region on the same columns. (The
-    single rules want ε > 0; piecewise_linear's default ε = 0 only drops the ε terms.)"""
+    """piecewise_linear writes its rule 1, 19a and 19b rows for every region at once, through
+    the same tables as product(), nonpositive_implies_off() and nonnegative_implies_off(): with
+    the same m and M they must write the same rows, to the last bit. (The single rules want
+    ε > 0; piecewise_linear's default ε = 0 only drops the ε terms.)"""
     model = Model("pwl")
     x = model.add_column("x", 0.5, 2.0)  # x's lower bound off 0: rule 1's m is not 0
     y = model.add_column("y", -INF, INF)
@@ -629,30 +676,26 @@ def test_piecewise_rows_are_those_of_product_and_the_exclusion_rules(eps):
     for col in model.columns():
         twin.add_column(col.name, col.lower, col.upper, kind=col.kind)
 
-    def rows_of(m: Model, indices: list[int]) -> list[tuple[float, float, dict[int, float]]]:
-        return [(m.row(i).lower, m.row(i).upper, m.row(i).coefficients) for i in indices]
-
-    def assert_same(ours, theirs):
-        assert len(ours) == len(theirs)
-        for (lo, hi, coef), (lo2, hi2, coef2) in zip(ours, theirs, strict=True):
-            assert (lo, hi) == pytest.approx((lo2, hi2), rel=1e-12, abs=1e-12)
-            assert coef.keys() == coef2.keys()
-            for j in coef:
-                assert coef[j] == pytest.approx(coef2[j], rel=1e-12, abs=1e-12)
+    def rows_of(m: Model, indices: list[int]) -> list[tuple[float, float, list]]:
+        return [(m.row(i).lower, m.row(i).upper, list(m.row(i).coefficients.items()))
+                for i in indices]
 
     tx = twin.var("x")
     for i in range(4):
         d, z = twin.var(pw.deltas[i].name), twin.var(pw.zs[i].name)
         secant = float(pw.slopes[i]) * tx + float(pw.intercepts[i])
         single = product(twin, z, d, secant, label=f"p{i}")
-        assert_same(rows_of(model, pw.products[i].rows), rows_of(twin, single.rows))
-        assert (pw.products[i].m, pw.products[i].M) == pytest.approx((single.m, single.M))
+        assert rows_of(model, pw.products[i].rows) == rows_of(twin, single.rows)
+        assert (pw.products[i].m, pw.products[i].M) == (single.m, single.M)
+        # the approximation cleans the round-off out of its exclusions' m and M: the same
+        # constants go to the single rules
+        low_pw, high_pw = pw.lower_exclusions[i], pw.upper_exclusions[i]
         low = nonpositive_implies_off(twin, d, z - float(pw.breakpoints_y[i]), label=f"lo{i}",
-                                      eps=eps)
-        assert_same(rows_of(model, pw.lower_exclusions[i].rows), rows_of(twin, low.rows))
+                                      eps=eps, bounds=(low_pw.m, low_pw.M))
+        assert rows_of(model, low_pw.rows) == rows_of(twin, low.rows)
         high = nonnegative_implies_off(twin, d, z - float(pw.breakpoints_y[i + 1]),
-                                       label=f"hi{i}", eps=eps)
-        assert_same(rows_of(model, pw.upper_exclusions[i].rows), rows_of(twin, high.rows))
+                                       label=f"hi{i}", eps=eps, bounds=(high_pw.m, high_pw.M))
+        assert rows_of(model, high_pw.rows) == rows_of(twin, high.rows)
 
 
 def test_breakpoints_belong_to_both_neighbouring_regions_by_default():
