@@ -59,15 +59,15 @@ def assembly(repeat: int, when: str = "") -> list[list[object]]:
     Three rows: the build alone (what the target counts); the build and the arrays a solver
     takes (``Model.matrix()``, row names included, which is what HiGHS's ``readModel`` leaves
     in memory); and the build with every row read back as a record (label, provenance and
-    meta, which the model makes on demand: the cost of a full ``explain`` or audit).
+    meta, which the model makes on demand: the cost of a full ``explain`` or audit). The four
+    are timed in turn in each repetition (so that a change in the machine's load hits all of
+    them alike); medians.
     """
     import highspy
 
     cat, a = paper_catalog(), paper_assumptions()
     spec = Spec(8, 0.0, "flight-time", "paper")
-    ours, form = median_time(lambda: build(cat, a, spec), repeat)
-    with_matrix, _ = median_time(lambda: build(cat, a, spec).model.matrix(), repeat)
-    with_words, _ = median_time(lambda: build(cat, a, spec).model.rows(), repeat)
+    form = build(cat, a, spec)
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "na8.mps"
         write_mps(form.model, path)
@@ -78,7 +78,15 @@ def assembly(repeat: int, when: str = "") -> list[list[object]]:
             h.readModel(str(path))
             return h
 
-        peer, _ = median_time(read, repeat)
+        steps = [lambda: build(cat, a, spec), lambda: build(cat, a, spec).model.matrix(),
+                 lambda: build(cat, a, spec).model.rows(), read]
+        times: list[list[float]] = [[] for _ in steps]
+        for _ in range(repeat):
+            for step, out in zip(steps, times, strict=True):
+                start = time.perf_counter()
+                step()
+                out.append(time.perf_counter() - start)
+    ours, with_matrix, with_words, peer = (statistics.median(t) for t in times)
     mf = form.model.matrix()
     when = f" ({when})" if when else ""
     peer_text = f"{peer * 1e3:.1f} ms (HiGHS readModel of its MPS)"

@@ -26,17 +26,18 @@ import difflib
 import math
 import re
 from collections import Counter, defaultdict
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 from tabulate import tabulate
 
+from milp import rules
 from milp.stats import matrix_stats
 
 from .errors import UserInputError
 from .formulation import Formulation, Spec, build
-from .layout import LAYOUTS, SCALAR_DESCRIPTIONS
+from .layout import LAYOUTS, SCALAR_DESCRIPTIONS, equation_ranges
 
 # ----------------------------------------------------------------------------
 # The paper's equations, in words
@@ -112,51 +113,29 @@ EQUATIONS: dict[int, str] = {
 }
 """Eqs. 12–74 of the paper in one line each (notation of Tables 2–4)."""
 
-RULE_FORMS: dict[str, list[str]] = {
-    "rule 1": ["−M·δ + z ≤ 0", "m·δ − z ≤ 0", "−m·δ + z ≤ f(x) − m", "M·δ − z ≤ −f(x) + M"],
-    "rule 4": ["z + M̃·Σδᵢ ≤ f(x) + n·M̃", "z ≤ f(x) + M̃", "−z − m̃·Σδᵢ ≤ −f(x) − n·m̃",
-               "−z ≤ −f(x) − m̃", "z + m̃·δᵢ ≤ 0 (one per δᵢ)", "−z − M̃·δᵢ ≤ 0 (one per δᵢ)"],
-    "rule 19a": ["−f(x) + (ε − m)·δ ≤ −m"],
-    "rule 19b": ["f(x) + (M + ε)·δ ≤ M"],
-    "conditional equality": ["lhs − f(x) ≤ M⁺·(n − Σδᵢ)", "lhs − f(x) ≥ m⁻·(n − Σδᵢ)"],
-    "one-hot": ["Σ δᵢ = 1"],
-    "sum of regions": ["y = Σ zᵢ"],
-}
-"""The general form of the rows each rule of :mod:`milp.rules` writes (its docstrings derive them).
-
-Rule 1: z = δ·f(x); rule 4: z = (δ₁ ∧ … ∧ δₙ)·f(x) with M̃ = max(0, −m), m̃ = min(0, −M);
-19a: [f(x) ≤ 0] → [δ = 0]; 19b: [f(x) ≥ 0] → [δ = 0]; conditional equality:
-[δ₁ ∧ … ∧ δₙ] → [lhs = f(x)] with M⁺ = max(0, M), m⁻ = min(0, m).
-"""
-
-RULE_MEANING: dict[str, str] = {
-    "rule 1": "z = δ·f(x), the product of a boolean and an affine function",
-    "rule 4": "z = (δ₁ ∧ … ∧ δₙ)·f(x), the product of a conjunction and an affine function",
-    "rule 19a": "[f(x) ≤ 0] → [δ = 0]",
-    "rule 19b": "[f(x) ≥ 0] → [δ = 0]",
-    "conditional equality": "[δ₁ ∧ … ∧ δₙ] → [lhs = f(x)], no auxiliary column",
-    "one-hot": "exactly one region of a piecewise-linear approximation is on",
-    "sum of regions": "the approximated value is the sum of the regions' z",
-}
-
 TINY_COEFFICIENT = 1e-9
 """|a_ij| at or below this is a zero that round-off left (HiGHS's ``small_matrix_value``)."""
 
-_CITE = re.compile(r"\beqs?\.\s*(\d+)(?:\s*[–-]\s*(\d+))?")
 _EQ_QUERY = re.compile(r"^\s*(?:eqs?\.?\s*|equation\s+)(\d+)\s*$", re.IGNORECASE)
 _SUBSCRIPTS = str.maketrans("₀₁₂₃₄₅₆₇₈₉", "0123456789")
 
 
-def cited_equations(provenance: str) -> list[int]:
-    """The equation numbers a provenance cites (``"eqs. 32–39: …"`` → 32 … 39), in order."""
-    out: list[int] = []
-    for m in _CITE.finditer(provenance):
-        lo = int(m.group(1))
-        hi = int(m.group(2)) if m.group(2) else lo
-        for k in range(lo, max(lo, hi) + 1):
-            if k not in out:
-                out.append(k)
-    return out
+def row_equations(row: Any) -> list[int]:
+    """The paper's equations a row writes, as its meta records them (``meta["equations"]``);
+    empty for a row that writes none (a designer limit, a no-good cut)."""
+    return [int(k) for k in row.meta.get("equations", ())]
+
+
+def rule_meaning(rule: str | None) -> str:
+    """What a rule of :mod:`milp.rules` states (``""`` for a row no rule wrote)."""
+    table = rules.TABLES.get(rule or "")
+    return table.meaning if table else ""
+
+
+def rule_forms(rule: str | None) -> list[str]:
+    """The general form of a rule's rows, from the rule's own table."""
+    table = rules.TABLES.get(rule or "")
+    return table.forms() if table else []
 
 
 def equation_key(label: str) -> str:
@@ -168,20 +147,6 @@ def equation_key(label: str) -> str:
 def rule_stem(label: str) -> str:
     """The rule application a row belongs to: ``"eq20[p1].r3"`` → ``"eq20[p1]"``."""
     return re.sub(r"\.r\d+$", "", label)
-
-
-def equation_ranges(numbers: Iterable[int]) -> str:
-    """``[13, 14, 32, 33, 34]`` → ``"13–14, 32–34"``."""
-    nums = sorted(set(numbers))
-    parts: list[str] = []
-    k = 0
-    while k < len(nums):
-        j = k
-        while j + 1 < len(nums) and nums[j + 1] == nums[j] + 1:
-            j += 1
-        parts.append(str(nums[k]) if j == k else f"{nums[k]}–{nums[j]}")
-        k = j + 1
-    return ", ".join(parts)
 
 
 def _unit(description: str) -> str:
@@ -289,14 +254,11 @@ class Explainer:
         self.names = mf.col_names
         self.csc = mf.A.tocsc()
         self.rows = self.model.rows()
-        self.cited = [cited_equations(r.provenance.split(";")[0]) for r in self.rows]
+        self.cited = [row_equations(r) for r in self.rows]
         self.by_equation: dict[int, list[int]] = defaultdict(list)
-        for i, (r, nums) in enumerate(zip(self.rows, self.cited, strict=True)):
+        for i, nums in enumerate(self.cited):
             for k in nums:
                 self.by_equation[k].append(i)
-            # The one-hot rows of the approximations are the second halves of eqs. 14 and 15.
-            if r.label.endswith(".onehot"):
-                self.by_equation[14 if r.label.startswith("eq60") else 15].append(i)
         self.stems: dict[str, list[int]] = defaultdict(list)
         for i, r in enumerate(self.rows):
             stem = rule_stem(r.label)
@@ -441,8 +403,8 @@ class Explainer:
                       for j, a in sorted(r.coefficients.items())],
             "rule": rule,
             "rule_row": meta.get("row"),
-            "rule_meaning": RULE_MEANING.get(rule or "", ""),
-            "rule_form": RULE_FORMS.get(rule or "", []),
+            "rule_meaning": rule_meaning(rule),
+            "rule_form": rule_forms(rule),
         }
         big_m = {k: _num(meta[k]) for k in ("m", "M", "M_tilde", "m_tilde", "M_plus", "m_minus",
                                             "eps") if k in meta and meta[k] is not None}
@@ -461,7 +423,7 @@ class Explainer:
             "kind": "rule_application",
             "name": stem,
             "rule": first.meta.get("rule"),
-            "rule_meaning": RULE_MEANING.get(first.meta.get("rule") or "", ""),
+            "rule_meaning": rule_meaning(first.meta.get("rule")),
             "provenance": first.provenance.rsplit(";", 1)[0],
             "big_m": {k: _num(first.meta[k]) for k in ("m", "M") if k in first.meta},
             "sources": {k: [_num(lo), _num(hi)] for k, (lo, hi) in
@@ -478,7 +440,7 @@ class Explainer:
         return out
 
     def equation(self, number: int) -> dict[str, Any]:
-        """Every row that writes eq. ``number`` (found by the equations their provenance cites)."""
+        """Every row that writes eq. ``number`` (the equations each row's meta records)."""
         if number not in EQUATIONS and number not in self.by_equation:
             raise UserInputError(self._unknown(f"eq{number}"))
         idx = sorted(set(self.by_equation.get(number, [])))
@@ -625,7 +587,7 @@ def _structure(form: Formulation) -> dict[str, Any]:
     for i, r in enumerate(rows):
         key = row_eq[i]
         e = equations.setdefault(key, {
-            "key": key, "cites": cited_equations(r.provenance.split(";")[0]),
+            "key": key, "cites": row_equations(r),
             "provenance": r.provenance.split(";")[0], "rows": 0, "nonzeros": 0,
             "rules": Counter(), "columns": set(),
         })

@@ -562,3 +562,13 @@ def best(
         if i != k and math.isclose(v, low, rel_tol=TIE_RELATIVE_TOLERANCE, abs_tol=0.0)
     ]
     return feasible[k], ties
+
+
+def full_throttle_point(propeller: Propeller, motor: Motor, battery: Battery,
+                        assumptions: Assumptions) -> physics.FullThrottle:
+    """The full-throttle point of a (propeller, motor, battery) at the battery voltage of
+    eq. 67 (:func:`multicopter.physics.full_throttle`)."""
+    return physics.full_throttle(propeller.ct, propeller.cp, propeller.diameter_m,
+                                 motor.kt_nm_per_a, motor.resistance_ohm,
+                                 assumptions.current_voltage_factor * battery.voltage_v,
+                                 assumptions.air_density_kg_m3)

@@ -3,7 +3,7 @@
 :func:`diagnose` finds an irreducible infeasible subset of the MILP's rows and bounds
 (:func:`milp.iis.find_iis`, a deletion filter over LP/MILP solves), groups it by equation,
 names the designer limits in it (the paper's eq. 41 τ ≤ τ_max and eqs. 70–71 T_F, and the
-``limit_*`` rows of :mod:`multicopter.constraints`), and states, from the exact enumeration
+``limit_*`` rows of :mod:`multicopter.limit_rows`), and states, from the exact enumeration
 of every design (:mod:`multicopter.design`), the closest value any design reaches::
 
     eq. 41 (τ ≤ τ_max = 0.03 s) conflicts with eqs. 13–14, 32–40: the fastest design has
@@ -29,16 +29,18 @@ error (reported when the exact evaluation says a design would meet the limit).
 from __future__ import annotations
 
 import math
-import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 from milp.iis import IIS, Element, IISError, find_iis
 
-from .audit import cited_equations, equation_key, equation_ranges, rule_stem
+from .audit import equation_key, row_equations, rule_stem
+from .constraints import LIMIT_LABELS
 from .design import DesignPoint, enumerate_designs
 from .formulation import Formulation
+from .layout import SCALAR_EQUATIONS, equation_ranges
+from .limit_checks import limit_checks
 
 DETAILS = ("equations", "rules", "rows")
 
@@ -187,12 +189,8 @@ class Diagnosis:
         }
 
 
-def _limit_labels() -> set[str]:
-    try:
-        from .constraints import LIMIT_LABELS
-    except ImportError:
-        return {"eq41", "eq71"}
-    return {"eq41", "eq71", *LIMIT_LABELS}
+LIMIT_ROWS = {"eq41", "eq71", *LIMIT_LABELS}
+"""The rows of the designer limits: the paper's τ ≤ τ_max and T_F, and the ``limit_*`` rows."""
 
 
 def _group_keys(detail: str) -> tuple[list[Callable[[Element], str]], bool]:
@@ -246,7 +244,6 @@ def diagnose(
 
 def _conflicts(form: Formulation, iis: IIS) -> list[Conflict]:
     model = form.model
-    limit_labels = _limit_labels()
     groups: dict[str, list[Element]] = {}
     for e in iis.elements:
         key = "bounds" if e.kind == "bounds" else equation_key(e.name)
@@ -259,21 +256,27 @@ def _conflicts(form: Formulation, iis: IIS) -> list[Conflict]:
             prov = model.row(rows[0]).provenance
             nums: list[int] = []
             for label in rows:
-                for k in cited_equations(model.row(label).provenance.split(";")[0]):
+                for k in row_equations(model.row(label)):
                     if k not in nums:
                         nums.append(k)
             text = prov.split(";")[0]
         else:
             nums = []
             for name in bounds:
-                # A column's bounds come from the equation that defines it (its block's).
-                block = form.layout.block_of(name)
-                for k in cited_equations(block.equations + " " + model.column(name).description):
+                for k in _defining_equations(form, name):
                     if k not in nums:
                         nums.append(k)
             text = "column bounds (interval arithmetic over the catalog)"
-        out.append(Conflict(key, nums, text, rows, bounds, key in limit_labels))
+        out.append(Conflict(key, nums, text, rows, bounds, key in LIMIT_ROWS))
     return out
+
+
+def _defining_equations(form: Formulation, name: str) -> tuple[int, ...]:
+    """The equations a column's bounds come from: its own (x₁ … x₂₁), else its block's."""
+    block = form.layout.block_of(name)
+    if block.key == "scalars":
+        return (SCALAR_EQUATIONS[int(name[1:])],)
+    return block.equation_numbers
 
 
 def _limit_text(form: Formulation, label: str) -> str:
@@ -282,10 +285,7 @@ def _limit_text(form: Formulation, label: str) -> str:
         return f"τ ≤ τ_max = {a.max_time_constant_s:g} s"
     if label == "eq71":
         return f"flight time ≥ T_F = {a.required_flight_time_min:g} min, i.e. x20 ≥ x19"
-    prov = form.model.row(label).provenance
-    m = re.match(r"designer limit:\s*([^(;]+)", prov)
-    text = (m.group(1) if m else prov).split(", i.e.")[0]
-    return text.strip().rstrip(",")
+    return str(form.model.row(label).meta.get("limit", label))
 
 
 def _checks(form: Formulation, point: DesignPoint, labels: list[str]
@@ -299,8 +299,6 @@ def _checks(form: Formulation, point: DesignPoint, labels: list[str]
         out["eq71"] = (point.flight_time_min, a.required_flight_time_min, False)
     others = [lab for lab in labels if lab not in ("eq41", "eq71")]
     if others:
-        from .constraints import limit_checks
-
         for c in limit_checks(point, form.catalog, a, form.spec.limits):
             if c.label in others:
                 out[c.label] = (c.value, c.bound, c.upper)

@@ -38,6 +38,7 @@ columns (δ's first, then x's, as eq. 11).
 from __future__ import annotations
 
 import csv
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 from .data import reference_path
@@ -55,6 +56,27 @@ LAYOUTS: dict[str, str] = {
 
 PAPER_COUNTS = {4: 1795, 6: 2444, 8: 3091}
 """Total column counts stated in the paper's text (section 3)."""
+
+
+def equation_ranges(numbers: Iterable[int]) -> str:
+    """``[13, 14, 32, 33, 34]`` → ``"13–14, 32–34"``."""
+    nums = sorted(set(numbers))
+    parts: list[str] = []
+    k = 0
+    while k < len(nums):
+        j = k
+        while j + 1 < len(nums) and nums[j + 1] == nums[j] + 1:
+            j += 1
+        parts.append(str(nums[k]) if j == k else f"{nums[k]}–{nums[j]}")
+        k = j + 1
+    return ", ".join(parts)
+
+
+def cite(numbers: Iterable[int]) -> str:
+    """Equation numbers as a citation: ``(13,)`` → ``"eq. 13"``, ``(27, 28, 31)`` →
+    ``"eqs. 27–28, 31"``."""
+    nums = sorted(set(numbers))
+    return f"eq{'s' if len(nums) > 1 else ''}. {equation_ranges(nums)}"
 
 
 @dataclass(frozen=True)
@@ -75,8 +97,8 @@ class Block:
         How many entries this layout actually uses (``<= size``).
     description : str
         The block's meaning in Table 2/3 words.
-    equations : str
-        The equations that define or use it.
+    equation_numbers : tuple of int
+        The equations that define or use it (:attr:`equations` cites them).
     fit : str
         For the paper layout: how the equations were fitted into the printed
         block when ``size != needed`` ("" when they agree).
@@ -89,8 +111,13 @@ class Block:
     needed: int
     used: int
     description: str
-    equations: str
+    equation_numbers: tuple[int, ...]
     fit: str = ""
+
+    @property
+    def equations(self) -> str:
+        """The equations that define or use the block, cited (``"eqs. 27–28, 31"``)."""
+        return cite(self.equation_numbers)
 
     @property
     def size(self) -> int:
@@ -220,56 +247,58 @@ class Layout:
 
 _SCALARS = [
     # (paper index, description and unit, equation that defines it)
-    (1, "total weight [kg]", "eq. 17"),
-    (2, "weight of actuators, motors + propellers [kg]", "eq. 16"),
-    (3, "total price [USD]", "eq. 18"),
-    (4, "force to lift, total weight incl. payload times g [N]", "eq. 19"),
-    (5, "n², square of hover speed [1/s²]", "eq. 22"),
-    (6, "n³, cube of hover speed [1/s³]", "eq. 60"),
-    (7, "length of frame arm L_f [m]", "eq. 25"),
-    (8, "weight of frame [kg]", "eq. 26"),
-    (9, "actuator roll inertia [kg·cm²]", "eq. 48"),
-    (10, "actuator pitch inertia [kg·cm²]", "eq. 51"),
-    (11, "frame roll inertia [kg·cm²]", "eq. 54"),
-    (12, "frame pitch inertia [kg·cm²]", "eq. 57"),
-    (13, "total roll inertia [kg·cm²]", "eq. 58"),
-    (14, "total pitch inertia [kg·cm²]", "eq. 59"),
-    (15, "actuator rotational inertia J_m + J_p [kg·cm²]", "eq. 31"),
-    (16, "actuator rise-time constant [ms]", "eq. 40"),
-    (17, "propeller power, per propeller [W]", "eq. 63"),
-    (18, "current consumption, all actuators [A]", "eq. 69"),
-    (19, "required capacity for the flight time T_F [Ah]", "eq. 70"),
-    (20, "battery capacity [Ah]", "eq. 66"),
-    (21, "1 / flight time [1/h]", "eq. 74"),
+    (1, "total weight [kg]", (17,)),
+    (2, "weight of actuators, motors + propellers [kg]", (16,)),
+    (3, "total price [USD]", (18,)),
+    (4, "force to lift, total weight incl. payload times g [N]", (19,)),
+    (5, "n², square of hover speed [1/s²]", (22,)),
+    (6, "n³, cube of hover speed [1/s³]", (60,)),
+    (7, "length of frame arm L_f [m]", (25,)),
+    (8, "weight of frame [kg]", (26,)),
+    (9, "actuator roll inertia [kg·cm²]", (48,)),
+    (10, "actuator pitch inertia [kg·cm²]", (51,)),
+    (11, "frame roll inertia [kg·cm²]", (54,)),
+    (12, "frame pitch inertia [kg·cm²]", (57,)),
+    (13, "total roll inertia [kg·cm²]", (58,)),
+    (14, "total pitch inertia [kg·cm²]", (59,)),
+    (15, "actuator rotational inertia J_m + J_p [kg·cm²]", (31,)),
+    (16, "actuator rise-time constant [ms]", (40,)),
+    (17, "propeller power, per propeller [W]", (63,)),
+    (18, "current consumption, all actuators [A]", (69,)),
+    (19, "required capacity for the flight time T_F [Ah]", (70,)),
+    (20, "battery capacity [Ah]", (66,)),
+    (21, "1 / flight time [1/h]", (74,)),
 ]
-SCALAR_DESCRIPTIONS = {k: (d, e) for k, d, e in _SCALARS}
-"""x₁ … x₂₁: Table 3's descriptions (with units) and defining equations."""
+SCALAR_DESCRIPTIONS = {k: (d, cite(e)) for k, d, e in _SCALARS}
+"""x₁ … x₂₁: Table 3's descriptions (with units) and defining equations, cited."""
+SCALAR_EQUATIONS = {k: e for k, _, e in _SCALARS}
+"""x₁ … x₂₁: the equation that defines each."""
 
 
-def _fixed_blocks(s: Sizes) -> list[tuple[str, str, int, str, str]]:
+def _fixed_blocks(s: Sizes) -> list[tuple[str, str, int, str, tuple[int, ...]]]:
     """The blocks whose size Table 4 does not vary: (key, kind, size, description, equations)."""
     P, M, B = s.n_propellers, s.n_motors, s.n_batteries
     return [
-        ("prop_select", "delta", P, "propeller selection", "eq. 13"),
-        ("motor_select", "delta", M, "motor selection", "eq. 13"),
-        ("battery_select", "delta", B, "battery selection", "eq. 14"),
+        ("prop_select", "delta", P, "propeller selection", (13,)),
+        ("motor_select", "delta", M, "motor selection", (13,)),
+        ("battery_select", "delta", B, "battery selection", (14,)),
     ], [
-        ("scalars", "x", 21, "x₁…x₂₁ (Table 3)", "eqs. 16–74"),
-        ("n2_per_prop", "x", P, "n² for each propeller type [1/s²]", "eqs. 20–22"),
-        ("motor_inertia", "x", M, "set of motor inertias J_m [kg·cm²]", "eqs. 27–28, 31"),
-        ("prop_inertia", "x", P, "set of propeller inertias J_p [kg·cm²]", "eqs. 29–31"),
-        ("battery_ah", "x", B, "set of battery capacities [Ah]", "eqs. 64–66"),
-        ("power", "x", P, "set of power values, per propeller [W]", "eqs. 61–63"),
-        ("current", "x", B, "set of current values [A]", "eqs. 67–69"),
-        ("inv_flight_time", "x", B, "set of 1 / flight times [1/h]", "eqs. 72–74"),
-        ("time_constant", "x", P * M * B, "set of time constants [ms]", "eqs. 32–40"),
+        ("scalars", "x", 21, "x₁…x₂₁ (Table 3)", tuple(range(16, 75))),
+        ("n2_per_prop", "x", P, "n² for each propeller type [1/s²]", (20, 21, 22)),
+        ("motor_inertia", "x", M, "set of motor inertias J_m [kg·cm²]", (27, 28, 31)),
+        ("prop_inertia", "x", P, "set of propeller inertias J_p [kg·cm²]", (29, 30, 31)),
+        ("battery_ah", "x", B, "set of battery capacities [Ah]", (64, 65, 66)),
+        ("power", "x", P, "set of power values, per propeller [W]", (61, 62, 63)),
+        ("current", "x", B, "set of current values [A]", (67, 68, 69)),
+        ("inv_flight_time", "x", B, "set of 1 / flight times [1/h]", (72, 73, 74)),
+        ("time_constant", "x", P * M * B, "set of time constants [ms]", tuple(range(32, 41))),
     ]
 
 
 def _assemble(
     name: str,
     sizes: Sizes,
-    entries: list[tuple[str, str, int, int, int, str, str, str]],
+    entries: list[tuple[str, str, int, int, int, str, tuple[int, ...], str]],
     region_counts: dict[str, int],
 ) -> Layout:
     """Lay out blocks in order; entries are (key, kind, size, needed, used, desc, eqs, fit)."""
@@ -286,21 +315,21 @@ def _assemble(
 
 _VARIABLE_BLOCKS = [
     # Table 4 index that ends the block, key, kind, description, equations
-    ("i1", "n3_regions", "delta", "regions of the n³ approximation", "eq. 60"),
-    ("i2", "roll_regions", "delta", "regions of the roll distance² approximations", "eqs. 42–43"),
-    ("i3", "pitch_regions", "delta", "regions of the pitch distance² approximations", "eqs. 44–45"),
-    ("j1", "roll_dist", "x", "distance from cg perp. to roll axis, per arm [m]", "eqs. 42–43"),
-    ("j2", "pitch_dist", "x", "distance from cg perp. to pitch axis, per arm [m]", "eqs. 44–45"),
-    ("j3", "roll_dist2", "x", "distance² from cg perp. to roll axis, per arm [m²]", "eqs. 42–43"),
-    ("j4", "pitch_dist2", "x", "distance² from cg perp. to pitch axis, per arm [m²]", "eqs. 44–45"),
-    ("j5", "act_roll_inertia", "x", "set of actuator roll inertias [kg·cm²]", "eqs. 46–48"),
-    ("j6", "act_pitch_inertia", "x", "set of actuator pitch inertias [kg·cm²]", "eqs. 49–51"),
-    ("j7", "frame_roll_inertia", "x", "set of frame roll inertias [kg·cm²]", "eqs. 52–54"),
-    ("j8", "frame_pitch_inertia", "x", "set of frame pitch inertias [kg·cm²]", "eqs. 55–57"),
-    ("j9", "frame_length", "x", "set of frame lengths, per propeller [m]", "eqs. 23–25"),
-    ("j10", "roll_z", "x", "actuator distance² roll z-set", "eqs. 42–43"),
-    ("j11", "pitch_z", "x", "actuator distance² pitch z-set", "eqs. 44–45"),
-    ("j12", "n3_z", "x", "RPM z-set for n³, calculated from n²", "eq. 60"),
+    ("i1", "n3_regions", "delta", "regions of the n³ approximation", (60,)),
+    ("i2", "roll_regions", "delta", "regions of the roll distance² approximations", (42, 43)),
+    ("i3", "pitch_regions", "delta", "regions of the pitch distance² approximations", (44, 45)),
+    ("j1", "roll_dist", "x", "distance from cg perp. to roll axis, per arm [m]", (42, 43)),
+    ("j2", "pitch_dist", "x", "distance from cg perp. to pitch axis, per arm [m]", (44, 45)),
+    ("j3", "roll_dist2", "x", "distance² from cg perp. to roll axis, per arm [m²]", (42, 43)),
+    ("j4", "pitch_dist2", "x", "distance² from cg perp. to pitch axis, per arm [m²]", (44, 45)),
+    ("j5", "act_roll_inertia", "x", "set of actuator roll inertias [kg·cm²]", (46, 47, 48)),
+    ("j6", "act_pitch_inertia", "x", "set of actuator pitch inertias [kg·cm²]", (49, 50, 51)),
+    ("j7", "frame_roll_inertia", "x", "set of frame roll inertias [kg·cm²]", (52, 53, 54)),
+    ("j8", "frame_pitch_inertia", "x", "set of frame pitch inertias [kg·cm²]", (55, 56, 57)),
+    ("j9", "frame_length", "x", "set of frame lengths, per propeller [m]", (23, 24, 25)),
+    ("j10", "roll_z", "x", "actuator distance² roll z-set", (42, 43)),
+    ("j11", "pitch_z", "x", "actuator distance² pitch z-set", (44, 45)),
+    ("j12", "n3_z", "x", "RPM z-set for n³, calculated from n²", (60,)),
 ]
 
 
@@ -337,7 +366,7 @@ def _table4_indices(layout: Layout) -> dict[str, int]:
 def _sized_by_equations(
     name: str,
     sizes: Sizes,
-    replacements: dict[str, list[tuple[str, str, int, str, str]]] | None = None,
+    replacements: dict[str, list[tuple[str, str, int, str, tuple[int, ...]]]] | None = None,
 ) -> Layout:
     """Every block sized by its equations; ``replacements`` maps a block key to the blocks
     (key, kind, size, description, equations) laid out in its place ([] drops it)."""
@@ -368,12 +397,12 @@ COMPACT_TIME_CONSTANT = (
     "time_constant_pm", "x",
     "time constants per (propeller, motor), (δ_p ∧ δ_m)·Σ_b τ_pmb δ_b [ms]; replaces the "
     "per-triple set of eqs. 32–39",
-    "eqs. 32–40",
+    tuple(range(32, 41)),
 )
 """The compact layout's time-constant block: (key, kind, description, equations)."""
 
 
-def _compact_inertia_blocks(s: Sizes) -> list[tuple[str, str, int, str, str]]:
+def _compact_inertia_blocks(s: Sizes) -> list[tuple[str, str, int, str, tuple[int, ...]]]:
     """The compact layout's inertia blocks, in place of j5…j8: (key, kind, size, desc, eqs).
 
     Per arm k and axis: u_pk = δ_p·d²_k and v_mk = δ_m·d²_k; the arm's actuator inertia is
@@ -386,11 +415,11 @@ def _compact_inertia_blocks(s: Sizes) -> list[tuple[str, str, int, str, str]]:
             (f"{axis}_prop_dist2", "x", P * arms,
              f"δ_p·d²_k per (arm, propeller), {axis} [m²]; with δ_m·d²_k replaces the "
              f"products of eqs. {act[0]}–{act[0] + 1} and {frame[0]}–{frame[0] + 1}",
-             f"eqs. {act[0]}–{act[1]}, {frame[0]}–{frame[1]}"),
+             (*range(act[0], act[1] + 1), *range(frame[0], frame[1] + 1))),
             (f"{axis}_motor_dist2", "x", M * arms,
              f"δ_m·d²_k per (arm, motor), {axis} [m²]; with δ_p·d²_k replaces the "
              f"products of eqs. {act[0]}–{act[0] + 1}",
-             f"eqs. {act[0]}–{act[1]}"),
+             tuple(range(act[0], act[1] + 1))),
         ]
     return out
 

@@ -56,6 +56,7 @@ from .design import (
 )
 from .errors import UserInputError
 from .formulation import OBJECTIVE_UNITS, Formulation, Spec, build
+from .limit_checks import best_within_limits, hover_diagnosis
 
 SOLVERS = ("bnb", "oracle", "enumerate")
 CERTIFIED_GAP = 1e-6
@@ -330,8 +331,6 @@ def _infeasible_reason(catalog: Catalog, assumptions: Assumptions, spec: Spec,
     """One line when no design can hover (the commonest reason a design problem has none)."""
     if status != "infeasible":
         return ""
-    from .constraints import hover_diagnosis
-
     return hover_diagnosis(catalog, assumptions, spec) or ""
 
 
@@ -389,8 +388,6 @@ def _same(a: float, b: float) -> bool:
 def _enumerate(catalog: Catalog, assumptions: Assumptions, spec: Spec) -> DesignResult:
     start = time.perf_counter()
     if spec.limits is not None:  # the designer limits, as the MILP's limit_* rows
-        from .constraints import best_within_limits
-
         optimum, ties = best_within_limits(catalog, assumptions, spec)
     else:
         designs = enumerate_designs(catalog, assumptions, spec.n_actuators, spec.payload_kg)

@@ -9,6 +9,7 @@ formulas from here.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -135,6 +136,54 @@ def speed_derivative_rad_s2(
 ) -> Number:
     """Eq. 7: dω/dt = (τ_m − T) / J [rad/s²]."""
     return (np.asarray(motor_torque) - load_torque) / inertia_kg_m2
+
+
+# --- full throttle: eqs. 1-6 at 100 % duty ------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class FullThrottle:
+    """The steady state of one actuator at 100 % duty on the battery voltage.
+
+    Attributes
+    ----------
+    voltage_v : float
+        The supply voltage (V of eq. 67: B_V times the assumed voltage factor).
+    speed_rps : float
+        n where K_t (V − K_e ω) / R_a = C_p ρ n² D⁵ / 2π.
+    current_a : float
+        Motor current (V − K_e ω) / R_a, also the battery current per motor.
+    thrust_n : float
+        F_max = C_t ρ n² D⁴ (eq. 1), per actuator.
+    electric_power_w : float
+        V · current, per motor.
+    """
+
+    voltage_v: float
+    speed_rps: float
+    current_a: float
+    thrust_n: float
+    electric_power_w: float
+
+
+def full_throttle(ct: float, cp: float, diameter_m: float, kt_nm_per_a: float,
+                  resistance_ohm: float, voltage_v: float, rho: float) -> FullThrottle:
+    """The full-throttle operating point of a propeller on a motor at a supply voltage.
+
+    The motor at 100 % duty, in steady state, drives the propeller at the speed where the motor
+    torque K_t (V − K_e ω) / R_a (eqs. 4–6, K_e = K_t) balances the load torque
+    C_p ρ n² D⁵ / 2π (eq. 3); the thrust there (eq. 1) is F_max and the current is drawn from
+    the battery unchanged.
+    """
+    k, r = kt_nm_per_a, resistance_ohm
+    # Load torque c ω² (eq. 3 with n = ω / 2π); k (V − k ω) / R = c ω² is the quadratic
+    # c R ω² + k² ω − k V = 0, whose positive root is written without cancellation.
+    c = float(torque_nm(cp, rho, 1.0, diameter_m)) / TWO_PI**2
+    omega = 2.0 * k * voltage_v / (k * k + math.sqrt(k**4 + 4.0 * c * r * k * voltage_v))
+    n = omega / TWO_PI
+    current = float(motor_current_a(voltage_v, k, omega, r))
+    thrust = float(thrust_n(ct, rho, n, diameter_m))
+    return FullThrottle(voltage_v, n, current, thrust, voltage_v * current)
 
 
 # --- inertias ----------------------------------------------------------------------------------

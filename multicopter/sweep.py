@@ -34,10 +34,10 @@ from typing import Any
 
 from .assumptions import Assumptions
 from .catalog import Catalog
-from .constraints import admissible_designs
 from .design import TIE_RELATIVE_TOLERANCE, DesignPoint, evaluate, objective
 from .errors import UserInputError
 from .formulation import OBJECTIVE_UNITS, OBJECTIVES, Formulation, Spec, build
+from .limit_checks import admissible_designs
 from .optimize import (
     BOUND_SAFETY,
     SOLVERS,
@@ -270,7 +270,7 @@ def exact_front(designs: Sequence[DesignPoint], objectives: tuple[str, str]
     Parameters
     ----------
     designs : sequence of DesignPoint
-        Admissible designs (e.g. :func:`multicopter.constraints.admissible_designs`).
+        Admissible designs (e.g. :func:`multicopter.limit_checks.admissible_designs`).
     objectives : (str, str)
         Two objectives of Table 1, both minimised (x₂₁ for flight time).
 

@@ -233,6 +233,11 @@ def _items(run: Sequence[Application]) -> Items:
     return items
 
 
+SMALL_BATCH = 16
+"""Up to this many applications are written from plain numbers (:meth:`Table.rows`), more as
+arrays (:meth:`Table.block`): the same rows either way, whichever is cheaper to make."""
+
+
 def block_of(table: Table, applications: Sequence[Application]) -> Block:
     """The rows of the applications, in order: each run of one shape written as one batch."""
     blocks, start = [], 0
@@ -243,25 +248,40 @@ def block_of(table: Table, applications: Sequence[Application]) -> Block:
     return concatenate(blocks)
 
 
+def rows_of(tables: Sequence[Table], applications: Sequence[Application]
+            ) -> tuple[tuple[Any, ...], list[int]]:
+    """The rows of every application (the rows of each table in turn), in the form
+    :meth:`milp.model.Model.add_rule_rows` takes, and each application's row count."""
+    if len(applications) > SMALL_BATCH and len(tables) == 1:
+        block = block_of(tables[0], applications)
+        return block.csr(), block.counts
+    per_app = [[row for t in tables for row in t.rows_for(a.columns, a.affine, a.constants)]
+               for a in applications]
+    flat = [row for rows in per_app for row in rows]
+    return (([r[0] for r in flat], [r[1] for r in flat], [r[2] for r in flat],
+             [r[3] for r in flat]), [len(rows) for rows in per_app])
+
+
 def write(
     model: Model,
-    rule: str,
-    block: Block,
+    tables: Sequence[Table],
     applications: Sequence[Application],
     labels: Sequence[str],
     provenances: Sequence[str],
     extra_meta: Mapping[str, Any] | None = None,
 ) -> list[RuleRows]:
-    """Write the rows of the applications as rule items (row k of the item labeled L is
-    ``f"{L}.r{k}"``, see :meth:`milp.model.Model.add_rule_rows`); return their records with
-    the row indices filled in. Nothing is written if any row fails the model's checks."""
+    """Write the applications of a rule (the rows of each of ``tables`` in turn, all under the
+    first table's rule) as rule items: row k of the item labeled L is ``f"{L}.r{k}"`` (see
+    :meth:`milp.model.Model.add_rule_rows`). Returns their records with the row indices filled
+    in. Nothing is written if any row fails the model's checks."""
     extra = dict(extra_meta or {})
     metas = [{**a.meta, **extra} for a in applications] if extra else [a.meta for a in
                                                                         applications]
-    at = model.add_rule_rows([rule] * len(applications), labels, block.counts, provenances,
-                             metas, block.csr())
+    rows, counts = rows_of(tables, applications)
+    at = model.add_rule_rows([tables[0].rule] * len(applications), labels, counts, provenances,
+                             metas, rows)
     out = []
-    for count, app in zip(block.counts, applications, strict=True):
+    for count, app in zip(counts, applications, strict=True):
         app.record.rows = list(range(at, at + count))
         out.append(app.record)
         at += count
@@ -272,19 +292,18 @@ def write_row(
     model: Model,
     table: Table,
     columns: Mapping[str, int | list[int]],
-    constants: Mapping[str, float],
+    constants: dict[str, float],
     *,
     label: str,
     provenance: str,
     meta: dict[str, Any],
 ) -> int:
     """Write a one-row table as a plain row labeled ``label`` (not ``f"{label}.r1"``)."""
-    app = Application(dict(columns), {}, dict(constants), {}, RuleRows(table.rule, [], None,
-                                                                      None, {}))
-    block = table.block(_items([app]))
-    if len(block.counts) != 1 or block.counts[0] != 1:
+    rows = table.rows_for(columns, {}, constants)
+    if len(rows) != 1:
         raise ModelError(f"{table.rule}: write_row needs a table of one row")
-    expr = LinExpr(dict(zip(block.indices.tolist(), block.data.tolist(), strict=True)))
+    cols, vals, lower, upper = rows[0]
     sense = table.rows[0].sense
-    rhs = float(block.upper[0] if sense == "<=" else block.lower[0])
-    return model.add_row(expr, sense, rhs, label=label, provenance=provenance, meta=meta)
+    return model.add_row(LinExpr(dict(zip(cols, vals, strict=True))), sense,
+                         upper if sense == "<=" else lower, label=label, provenance=provenance,
+                         meta=meta)

@@ -30,7 +30,6 @@ from .common import (
     Application,
     RuleRows,
     affine,
-    block_of,
     check_absent,
     check_batch,
     check_deltas,
@@ -73,7 +72,8 @@ def application(
     src = sources(model, d)
     extra = {"M_plus": max(0.0, hi), "m_minus": min(0.0, lo), "n": len(delta_cols)}
     return Application({"deltas": [v.index for v in delta_cols]}, {"d": d},
-                       {"n": extra["n"], "M_plus": extra["M_plus"], "m_minus": extra["m_minus"]},
+                       {"n": float(extra["n"]), "M_plus": extra["M_plus"],
+                        "m_minus": extra["m_minus"]},
                        {"m": lo, "M": hi, "sources": src, "bounds_from": origin, **extra},
                        RuleRows(TABLE.rule, [], lo, hi, src, {"bounds_from": origin, **extra}))
 
@@ -116,8 +116,7 @@ def conditional_equality(
     """
     check_label(label)
     app = application(model, lhs, f, deltas, bounds)
-    return write(model, TABLE.rule, block_of(TABLE, [app]), [app], [label], [provenance],
-                 meta)[0]
+    return write(model, [TABLE], [app], [label], [provenance], meta)[0]
 
 
 def conditional_equalities(
@@ -143,4 +142,4 @@ def conditional_equalities(
         apps.append(application(model, lhs, f, ds, None))
     if not apps:
         return []
-    return write(model, TABLE.rule, block_of(TABLE, apps), apps, labels, provenances, meta)
+    return write(model, [TABLE], apps, labels, provenances, meta)

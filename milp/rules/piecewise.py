@@ -20,7 +20,7 @@ from ..errors import ModelError
 from ..model import Model, Var
 from . import rule1, rule19
 from .common import RuleRows, check_deltas, check_label, write_row
-from .table import Items, Slot, Table, concatenate, interleave
+from .table import Items, Slot, Table, concatenate, side_by_side
 
 deltas = Slot("deltas", "Σδᵢ", "sum")
 y = Slot("y", "y")
@@ -527,13 +527,14 @@ def piecewise_linear(
         affine={"f": (np.full((n_regions, 1), x.index, dtype=np.int64), slopes[:, None],
                       intercepts)},
         constants={"m": m1, "M": M1}))
-    below = rule19.TABLE_19A.block(Items(
-        n_regions, columns={"delta": d_idx}, affine={"f": (z_idx[:, None], ones, -ys[:-1])},
-        constants={"m": np.array(m_lo), "M": np.array(M_lo), "eps": eps}))
-    above = rule19.TABLE_19B.block(Items(
-        n_regions, columns={"delta": d_idx}, affine={"f": (z_idx[:, None], ones, -ys[1:])},
-        constants={"m": np.array(m_hi), "M": np.array(M_hi), "eps": eps}))
-    block = concatenate([products, interleave([below, above])])
+    below = Items(n_regions, columns={"delta": d_idx},
+                  affine={"f": (z_idx[:, None], ones, -ys[:-1])},
+                  constants={"m": np.array(m_lo), "M": np.array(M_lo), "eps": eps})
+    above = Items(n_regions, columns={"delta": d_idx},
+                  affine={"f": (z_idx[:, None], ones, -ys[1:])},
+                  constants={"m": np.array(m_hi), "M": np.array(M_hi), "eps": eps})
+    block = concatenate([products, side_by_side([(rule19.TABLE_19A, below),
+                                                 (rule19.TABLE_19B, above)])])
 
     ia = "interval arithmetic"
     m1l, M1l = m1.tolist(), M1.tolist()

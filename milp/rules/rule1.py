@@ -25,7 +25,6 @@ from .common import (
     Application,
     RuleRows,
     affine,
-    block_of,
     check_absent,
     check_batch,
     check_boolean,
@@ -144,4 +143,4 @@ def products(
     apps = [application(model, z, d, f, b) for (z, d, f), b in zip(items, bounds, strict=True)]
     if not apps:
         return []
-    return write(model, TABLE.rule, block_of(TABLE, apps), apps, labels, provenances, meta)
+    return write(model, [TABLE], apps, labels, provenances, meta)

@@ -44,7 +44,6 @@ from .common import (
     Application,
     RuleRows,
     affine,
-    block_of,
     check_absent,
     check_boolean,
     check_label,
@@ -101,8 +100,7 @@ def _implies_off(model: Model, table: Table, delta: Var, f: ExprLike, label: str
                  meta: Mapping[str, Any] | None) -> RuleRows:
     check_label(label)
     app = application(model, table, delta, f, eps, bounds)
-    return write(model, table.rule, block_of(table, [app]), [app], [label], [provenance],
-                 meta)[0]
+    return write(model, [table], [app], [label], [provenance], meta)[0]
 
 
 def nonpositive_implies_off(

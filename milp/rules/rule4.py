@@ -44,7 +44,6 @@ from .common import (
     Application,
     RuleRows,
     affine,
-    block_of,
     check_absent,
     check_batch,
     check_column,
@@ -54,7 +53,7 @@ from .common import (
     sources,
     write,
 )
-from .table import Block, Constant, Slot, Table, concatenate
+from .table import Constant, Slot, Table
 
 z = Slot("z", "z")
 deltas = Slot("deltas", "Σδᵢ", "sum")
@@ -115,7 +114,8 @@ def application(
              "tightened": extra_table is not None}
     app = Application(
         {"z": z_col.index, "deltas": [d.index for d in delta_cols]}, {"f": e},
-        {"m": lo, "M": hi, "n": count, "M_tilde": extra["M_tilde"], "m_tilde": extra["m_tilde"]},
+        {"m": lo, "M": hi, "n": float(count), "M_tilde": extra["M_tilde"],
+         "m_tilde": extra["m_tilde"]},
         {"m": lo, "M": hi, "sources": src, "bounds_from": origin, **extra},
         RuleRows(TABLE.rule, [], lo, hi, src, {"bounds_from": origin, **extra}))
     return app, extra_table
@@ -165,16 +165,8 @@ def product_all(
     """
     check_label(label)
     app, extra_table = application(model, z, deltas, f, bounds, tighten)
-    block = block_of(TABLE, [app])
-    if extra_table is not None:
-        block = _one_application(concatenate([block, block_of(extra_table, [app])]))
-    return write(model, TABLE.rule, block, [app], [label], [provenance], meta)[0]
-
-
-def _one_application(block: Block) -> Block:
-    """A block's rows as the rows of one application."""
-    block.counts = [sum(block.counts)]
-    return block
+    tables = [TABLE] if extra_table is None else [TABLE, extra_table]
+    return write(model, tables, [app], [label], [provenance], meta)[0]
 
 
 def product_alls(
@@ -202,4 +194,4 @@ def product_alls(
         apps.append(application(model, z, ds, f, b, False)[0])
     if not apps:
         return []
-    return write(model, TABLE.rule, block_of(TABLE, apps), apps, labels, provenances, meta)
+    return write(model, [TABLE], apps, labels, provenances, meta)

@@ -35,19 +35,21 @@ reassociation).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-_INF = np.inf
+_INF = float(np.inf)
 
 # ----------------------------------------------------------------------------
 # The notation: expressions of slots and constants
 # ----------------------------------------------------------------------------
 
-Operand = "Expr | float | int"
+#: What an affine slot is filled with: anything with ``terms`` (column → coefficient) and
+#: ``constant``, such as a :class:`milp.model.LinExpr`.
+LinExprLike = Any
 
 
 class Expr:
@@ -249,11 +251,6 @@ def _linear(e: Expr) -> list[tuple[Slot, Expr]]:
     return _split(e)[0]
 
 
-def _constant(e: Expr) -> Expr | None:
-    """The part of ``e`` without a slot (None if there is none)."""
-    return _split(e)[1]
-
-
 def _split(e: Expr) -> tuple[list[tuple[Slot, Expr]], Expr | None]:
     if isinstance(e, Slot):
         return [(e, _Num(1.0))], None
@@ -307,16 +304,50 @@ def _evaluator(e: Expr) -> Callable[[dict[str, Any]], Any]:
     raise TypeError(f"{e.text()}: a coefficient is made of constants and numbers only")
 
 
+# A coefficient ready to use: a number, the name of a constant, or a function of the
+# constants (for an expression such as ε − m).
+_Ready = float | str | Callable[[dict[str, Any]], Any]
+
+
+def _ready(e: Expr) -> _Ready:
+    if isinstance(e, _Num):
+        return float(e.value)
+    if isinstance(e, Constant):
+        return e.name
+    return _evaluator(e)
+
+
+def _value(coefficient: _Ready, constants: dict[str, Any]) -> Any:
+    """A ready coefficient's value (a float, or an array over the applications)."""
+    kind = type(coefficient)
+    if kind is float:
+        return coefficient
+    if kind is str:
+        return constants[coefficient]  # type: ignore[index]
+    return coefficient(constants)  # type: ignore[operator]
+
+
 @dataclass
 class _Compiled:
-    """A row ready to be written: every slot's coefficient as it stands on the left side,
-    and the constants of each side (the bound is right − left)."""
+    """A row ready to be written: each slot's (kind, name, coefficient) as it stands on the
+    left side, and each side's constants (the bound is right − left): the side's own
+    constant, then each affine slot's constant times its coefficient, in the order written
+    (an entry (None, c) is a constant, (name, c) an affine slot's). The coefficients are
+    expressions (``*_expr``) and ready to evaluate."""
 
     row: Row
-    terms: list[tuple[Slot, Callable[[dict[str, Any]], Any]]]
-    left: list[tuple[Slot | None, Callable[[dict[str, Any]], Any]]]
-    right: list[tuple[Slot | None, Callable[[dict[str, Any]], Any]]]
-    each: Slot | None
+    terms_expr: list[tuple[str, str, Expr]]
+    left_expr: list[tuple[str | None, Expr]]
+    right_expr: list[tuple[str | None, Expr]]
+    each: str | None
+    terms: list[tuple[str, str, _Ready]] = field(init=False)
+    left: list[tuple[str | None, _Ready]] = field(init=False)
+    right: list[tuple[str | None, _Ready]] = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.terms = [(kind, name, _ready(c)) for kind, name, c in self.terms_expr]
+        self.left = [(name, _ready(c)) for name, c in self.left_expr]
+        self.right = [(name, _ready(c)) for name, c in self.right_expr]
 
     @staticmethod
     def of(row: Row) -> _Compiled:
@@ -326,21 +357,127 @@ class _Compiled:
         names = [s.name for s, _ in terms]
         if len(set(names)) != len(names):
             raise TypeError(f"{row.text()}: a slot stands on both sides")
-        each = [s for s, _ in terms if s.kind == "each"]
+        each = [s.name for s, _ in terms if s.kind == "each"]
         if len(each) > 1:
             raise TypeError(f"{row.text()}: at most one 'each' slot per row")
 
         def side(slots: list[tuple[Slot, Expr]], const: Expr | None
-                 ) -> list[tuple[Slot | None, Callable[[dict[str, Any]], Any]]]:
-            # the constant first, then each affine slot's constant times its coefficient
-            out: list[tuple[Slot | None, Callable[[dict[str, Any]], Any]]] = []
-            if const is not None:
-                out.append((None, _evaluator(const)))
-            out += [(s, _evaluator(c)) for s, c in slots if s.kind == "affine"]
-            return out
+                 ) -> list[tuple[str | None, Expr]]:
+            out: list[tuple[str | None, Expr]] = [] if const is None else [(None, const)]
+            return out + [(s.name, c) for s, c in slots if s.kind == "affine"]
 
-        return _Compiled(row, [(s, _evaluator(c)) for s, c in terms], side(left, left_c),
+        return _Compiled(row, [(s.kind, s.name, c) for s, c in terms], side(left, left_c),
                          side(right, right_c), each[0] if each else None)
+
+    def bound(self, constants: dict[str, Any], affine_constant: Callable[[str], Any]) -> Any:
+        """right − left, the constants moved over (no 0 added where a side has none)."""
+        sides = []
+        for parts in (self.left, self.right):
+            total = None
+            for name, coefficient in parts:
+                value = _value(coefficient, constants)
+                if name is not None:
+                    value = value * affine_constant(name)
+                total = value if total is None else total + value
+            sides.append(total)
+        left, right = sides
+        if left is None:
+            return 0.0 if right is None else right
+        return -left if right is None else right - left
+
+    def sides(self, constants: dict[str, Any], affine_constant: Callable[[str], Any]
+              ) -> tuple[Any, Any]:
+        """(lower, upper) of the row."""
+        bound = self.bound(constants, affine_constant)
+        sense = self.row.sense
+        if sense == "<=":
+            return -_INF, bound
+        if sense == ">=":
+            return bound, _INF
+        return bound, bound
+
+
+def _python(e: Expr) -> str:
+    """A coefficient as Python source over the constants ``k_<name>``, operation by
+    operation as written (so it computes what the closures of :func:`_evaluator` compute)."""
+    if isinstance(e, _Num):
+        return repr(float(e.value))
+    if isinstance(e, Constant):
+        return f"k_{e.name}"
+    if isinstance(e, _Neg):
+        return f"(-{_python(e.arg)})"
+    assert isinstance(e, _Op)
+    return f"({_python(e.left)} {e.op} {_python(e.right)})"
+
+
+def _constant_names(e: Expr) -> set[str]:
+    if isinstance(e, Constant):
+        return {e.name}
+    if isinstance(e, _Neg):
+        return _constant_names(e.arg)
+    if isinstance(e, _Op):
+        return _constant_names(e.left) | _constant_names(e.right)
+    return set()
+
+
+def _source(compiled_rows: list[_Compiled], rule: str) -> str:
+    """The Python function that writes one application's rows as lists (see
+    :meth:`Table.rows_for`), generated from the table."""
+    slots = {name: kind for c in compiled_rows for kind, name, _ in c.terms_expr}
+    exprs = [e for c in compiled_rows for e in [x for *_, x in c.terms_expr]
+             + [x for _, x in c.left_expr + c.right_expr]]
+    constants = sorted({name for e in exprs for name in _constant_names(e)})
+    lines = ["def rows_for(columns, affine, constants):",
+             f'    """The rows of one application of {rule}, generated from its table."""']
+    for name, kind in sorted(slots.items()):
+        if kind == "affine":
+            lines.append(f"    f_{name} = affine[{name!r}]")
+            lines.append(f"    cols_{name}, vals_{name} = list(f_{name}.terms), "
+                         f"list(f_{name}.terms.values())")
+        else:
+            lines.append(f"    col_{name} = columns[{name!r}]")
+    lines += [f"    k_{name} = constants[{name!r}]" for name in constants]
+    lines.append("    rows = []")
+    for c in compiled_rows:
+        lines.append(f"    # {c.row.text()}")
+
+        def side(parts: list[tuple[str | None, Expr]]) -> str | None:
+            total = None
+            for name, e in parts:
+                term = _python(e) if name is None else f"({_python(e)} * f_{name}.constant)"
+                total = term if total is None else f"({total} + {term})"
+            return total
+
+        left, right = side(c.left_expr), side(c.right_expr)
+        if left is None:
+            bound = "0.0" if right is None else right
+        else:
+            bound = f"(-{left})" if right is None else f"({right} - {left})"
+        lower, upper = {"<=": ("-inf", "bound"), ">=": ("bound", "inf"),
+                        "==": ("bound", "bound")}[c.row.sense]
+        lines.append(f"    bound = {bound}")
+        cols, vals = [], []
+        for t, (kind, name, e) in enumerate(c.terms_expr):
+            lines.append(f"    a{t} = {_python(e)}")
+            if kind == "column":
+                cols.append(f"col_{name}")
+                vals.append(f"a{t}")
+            elif kind == "each":
+                cols.append("each")
+                vals.append(f"a{t}")
+            elif kind == "sum":
+                cols.append(f"*col_{name}")
+                vals.append(f"*([a{t}] * len(col_{name}))")
+            else:
+                cols.append(f"*cols_{name}")
+                vals.append(f"*[a{t} * v for v in vals_{name}]")
+        row = f"([{', '.join(cols)}], [{', '.join(vals)}], {lower}, {upper})"
+        if c.each is None:
+            lines.append(f"    rows.append({row})")
+        else:
+            lines.append(f"    rows += [{row} for each in col_{c.each}]")
+    lines.append("    return rows")
+    return "\n".join(lines) + "\n"
 
 
 # ----------------------------------------------------------------------------
@@ -406,10 +543,17 @@ class Table:
     meaning: str
     rows: Sequence[Row]
     _compiled: list[_Compiled] = field(init=False, repr=False)
+    _source: str = field(init=False, repr=False)
+    _rows_for: Callable[..., list[tuple[list[int], list[float], float, float]]] = field(
+        init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.rows = list(self.rows)
         self._compiled = [_Compiled.of(r) for r in self.rows]
+        self._source = _source(self._compiled, self.rule)
+        namespace: dict[str, Any] = {"inf": _INF}
+        exec(compile(self._source, f"<table of {self.rule}>", "exec"), namespace)
+        self._rows_for = namespace["rows_for"]
 
     def forms(self) -> list[str]:
         """Each row in the paper's notation, as the table writes it."""
@@ -419,78 +563,76 @@ class Table:
         """The number of rows one application writes when its ``each`` list has n_each columns."""
         return sum(n_each if c.each is not None else 1 for c in self._compiled)
 
+    @property
+    def source(self) -> str:
+        """The Python function :meth:`rows_for` runs, generated from the table's rows."""
+        return self._source
+
+    def rows_for(self, columns: Mapping[str, Any], affine: Mapping[str, LinExprLike],
+                 constants: dict[str, Any]) -> list[tuple[list[int], list[float], float, float]]:
+        """The rows of one application as lists ``(cols, vals, lower, upper)``: the same rows
+        as :meth:`block` writes for it, made by plain Python (cheaper for a few rows).
+
+        ``columns`` maps a slot name to a column index or a list of them, ``affine`` a slot
+        name to an expression with ``terms`` (column → coefficient) and ``constant``, and
+        ``constants`` a constant's name to a float. The function is generated from the table
+        when the table is made (:attr:`source`).
+        """
+        return self._rows_for(columns, affine, constants)
+
     def block(self, items: Items) -> Block:
         """The rows of k applications with the same shape, application by application.
 
         Zero coefficients are kept (the model leaves them out of the rows it stores).
         """
+        return side_by_side([(self, items)])
+
+    def _matrix(self, items: Items) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                                              list[int]]:
+        """Every application's rows as one line of a matrix: (indices, data) of shape (k, E)
+        for the E entries, (lower, upper) of shape (k, R) for the R rows, and each row's
+        length."""
         k = items.k
-        cols: list[np.ndarray] = []
-        vals: list[np.ndarray] = []
-        bounds: list[tuple[np.ndarray | None, np.ndarray | None]] = []
+        entries: list[tuple[Any, Any]] = []  # (column, coefficient) of each entry, all k at once
+        lengths: list[int] = []
+        bounds: list[tuple[Any, Any]] = []
         for compiled in self._compiled:
-            n_each = items.columns[compiled.each.name].shape[1] if compiled.each else 1
-            for i in range(n_each):
-                c, v, lower, upper = self._row(compiled, items, i)
-                cols.append(c)
-                vals.append(v)
-                bounds.append((lower, upper))
-        per_row = np.array([c.shape[1] for c in cols], dtype=np.int64)
-        lengths = np.tile(per_row, k)
-        indptr = np.zeros(len(lengths) + 1, dtype=np.int64)
-        np.cumsum(lengths, out=indptr[1:])
-        indices = np.concatenate(cols, axis=1).ravel() if cols else np.zeros(0, np.int64)
-        data = np.concatenate(vals, axis=1).ravel() if vals else np.zeros(0)
-        lower = np.stack([np.broadcast_to(lo, (k,)) for lo, _ in bounds], axis=1).ravel()
-        upper = np.stack([np.broadcast_to(hi, (k,)) for _, hi in bounds], axis=1).ravel()
-        return Block(indptr, indices.astype(np.int64, copy=False), data.astype(float, copy=False),
-                     lower.astype(float), upper.astype(float), [len(cols)] * k)
+            sides = compiled.sides(items.constants, lambda name: items.affine[name][2])
+            each = compiled.each
+            for i in range(items.columns[each].shape[1] if each else 1):
+                row = self._entries(compiled, items, i)
+                entries += row
+                lengths.append(len(row))
+                bounds.append(sides)
+        indices = np.empty((k, len(entries)), dtype=np.int64)
+        data = np.empty((k, len(entries)))
+        for e, (col, coefficient) in enumerate(entries):
+            indices[:, e] = col
+            data[:, e] = coefficient
+        lower, upper = np.empty((k, len(bounds))), np.empty((k, len(bounds)))
+        for r, (lo, hi) in enumerate(bounds):
+            lower[:, r] = lo
+            upper[:, r] = hi
+        return indices, data, lower, upper, lengths
 
-    def _row(self, compiled: _Compiled, items: Items, i: int
-             ) -> tuple[np.ndarray, np.ndarray, Any, Any]:
-        k, consts = items.k, items.constants
-        cols: list[np.ndarray] = []
-        vals: list[np.ndarray] = []
-        for slot, coefficient in compiled.terms:
-            a = np.asarray(coefficient(consts), dtype=float)
-            if slot.kind == "affine":
-                fc, fv, _ = items.affine[slot.name]
-                cols.append(fc)
-                vals.append(a[:, None] * fv if a.ndim else a * fv)
-                continue
-            c = items.columns[slot.name]
-            if slot.kind == "column":
-                c = c[:, None]
-            elif slot.kind == "each":
-                c = c[:, i:i + 1]
-            cols.append(c)
-            vals.append(np.broadcast_to(a[:, None] if a.ndim else a, c.shape))
-        if not cols:
-            cols, vals = [np.zeros((k, 0), np.int64)], [np.zeros((k, 0))]
-        bound = _bound(compiled, items)
-        lower, upper = {"<=": (-_INF, bound), ">=": (bound, _INF),
-                        "==": (bound, bound)}[compiled.row.sense]
-        return np.concatenate(cols, axis=1), np.concatenate(vals, axis=1), lower, upper
-
-
-def _side(parts: list[tuple[Slot | None, Callable[[dict[str, Any]], Any]]], items: Items
-          ) -> Any:
-    """A side's constant: its own, then c·coefficient of each affine slot, added in order."""
-    total = None
-    for slot, coefficient in parts:
-        value = coefficient(items.constants)
-        if slot is not None:
-            value = value * items.affine[slot.name][2]
-        total = value if total is None else total + value
-    return total
-
-
-def _bound(compiled: _Compiled, items: Items) -> Any:
-    """right − left, the constants moved over (as written: no 0 added where a side has none)."""
-    left, right = _side(compiled.left, items), _side(compiled.right, items)
-    if left is None:
-        return 0.0 if right is None else right
-    return -left if right is None else right - left
+    @staticmethod
+    def _entries(compiled: _Compiled, items: Items, i: int) -> list[tuple[Any, Any]]:
+        """The (column, coefficient) pairs of one row (column i of its ``each`` list), each an
+        array over the k applications or one number for all."""
+        out: list[tuple[Any, Any]] = []
+        for kind, name, coefficient in compiled.terms:
+            a = _value(coefficient, items.constants)
+            if kind == "affine":
+                fc, fv, _ = items.affine[name]
+                out += [(fc[:, t], a * fv[:, t]) for t in range(fc.shape[1])]
+            elif kind == "column":
+                out.append((items.columns[name], a))
+            elif kind == "each":
+                out.append((items.columns[name][:, i], a))
+            else:
+                cols = items.columns[name]
+                out += [(cols[:, t], a) for t in range(cols.shape[1])]
+        return out
 
 
 def concatenate(blocks: Sequence[Block]) -> Block:
@@ -507,27 +649,20 @@ def concatenate(blocks: Sequence[Block]) -> Block:
                  [n for b in blocks for n in b.counts])
 
 
-def interleave(blocks: Sequence[Block]) -> Block:
-    """Blocks of k applications each, taken application by application: the first of each
-    block, then the second of each, … (as a piecewise-linear approximation writes each
-    region's two exclusions). Within a block every application has the same row count."""
-    k = len(blocks[0].counts)
-    per = [b.counts[0] if b.counts else 0 for b in blocks]
-    if any(len(b.counts) != k or set(b.counts) - {n} for b, n in zip(blocks, per, strict=True)):
-        raise ValueError("interleave: blocks of equal length, each with one row count")
-    # The global row index of row r of application j of block q, ordered (j, q, r).
-    base = np.cumsum([0] + [len(b.lower) for b in blocks[:-1]])
-    pick = np.hstack([b0 + np.arange(k * n).reshape(k, n)
-                      for b0, n in zip(base, per, strict=True)]).ravel()
-    lengths = np.concatenate([np.diff(b.indptr) for b in blocks])[pick]
-    starts = np.concatenate([b.indptr[:-1] + s for b, s in zip(
-        blocks, np.cumsum([0] + [int(b.indptr[-1]) for b in blocks[:-1]]), strict=True)])[pick]
-    indptr = np.zeros(len(pick) + 1, dtype=np.int64)
-    np.cumsum(lengths, out=indptr[1:])
-    # element e of output row r comes from starts[r] + (e − indptr[r])
-    take = np.repeat(starts - indptr[:-1], lengths) + np.arange(int(indptr[-1]))
-    return Block(indptr, np.concatenate([b.indices for b in blocks])[take],
-                 np.concatenate([b.data for b in blocks])[take],
-                 np.concatenate([b.lower for b in blocks])[pick],
-                 np.concatenate([b.upper for b in blocks])[pick],
-                 [n for _ in range(k) for n in per])
+def side_by_side(parts: Sequence[tuple[Table, Items]]) -> Block:
+    """The rows of k applications of several tables, application by application: for each
+    application, its rows of the first table, then of the second, … (as a piecewise-linear
+    approximation writes each region's two exclusions). Each (table, items) pair holds the
+    same k applications; each table's rows of an application count as one application."""
+    k = parts[0][1].k
+    if any(items.k != k for _, items in parts):
+        raise ValueError("side_by_side: every part needs the same number of applications")
+    matrices = [table._matrix(items) for table, items in parts]
+    indices, data, lower, upper = (
+        np.hstack([mx[j] for mx in matrices]) if len(matrices) > 1 else matrices[0][j]
+        for j in range(4))
+    lengths = [n for mx in matrices for n in mx[4]]
+    indptr = np.zeros(k * len(lengths) + 1, dtype=np.int64)
+    np.cumsum(np.tile(np.array(lengths, dtype=np.int64), k), out=indptr[1:])
+    return Block(indptr, indices.ravel(), data.ravel(), lower.ravel(), upper.ravel(),
+                 [len(mx[4]) for mx in matrices] * k)

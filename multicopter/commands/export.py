@@ -16,6 +16,7 @@ from milp.lpformat import write_lp
 from milp.mps import write_mps
 from milp.npzformat import write_npz
 
+from ..constraints import add_limit_arguments
 from ..errors import UserInputError
 from ..formulation import OBJECTIVES, TEST_CASES, Formulation, build
 from .optimize import add_design_arguments, load_inputs, make_spec
@@ -41,10 +42,6 @@ def add_model_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--payload", type=float, default=None, metavar="KG",
                         help="payload m_L in kg, with --objective (default 0)")
     add_design_arguments(parser, several_actuators=False)
-    try:
-        from ..constraints import add_limit_arguments
-    except ImportError:  # the designer limits are optional
-        return
     add_limit_arguments(parser)
 
 

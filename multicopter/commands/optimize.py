@@ -17,6 +17,7 @@ from tabulate import tabulate
 
 from ..assumptions import load_assumptions
 from ..catalog import load_catalog
+from ..constraints import add_limit_arguments, limits_from_args
 from ..errors import UserInputError
 from ..formulation import OBJECTIVE_UNITS, OBJECTIVES, TEST_CASES, Spec
 from ..layout import LAYOUTS
@@ -57,10 +58,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-ties", action="store_true",
                         help="do not search for other optimal designs")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
-    try:
-        from ..constraints import add_limit_arguments
-    except ImportError:  # the designer limits are optional
-        return
     add_limit_arguments(parser)
 
 
@@ -86,11 +83,7 @@ def load_inputs(args: argparse.Namespace):
 
 
 def limits_of(args: argparse.Namespace):
-    """The designer limits given on the command line, if that part is built."""
-    try:
-        from ..constraints import limits_from_args
-    except ImportError:
-        return None
+    """The designer limits given on the command line (None when none is given)."""
     return limits_from_args(args)
 
 
@@ -139,9 +132,9 @@ def _best(results: list[DesignResult]) -> DesignResult | None:
 
 
 def _diagnosis(catalog, assumptions, spec) -> str:
-    from ..constraints import hover_diagnosis
     from ..diagnose import diagnose
     from ..formulation import build
+    from ..limit_checks import hover_diagnosis
 
     hover = hover_diagnosis(catalog, assumptions, spec)
     if hover is not None:  # solve_design's own reason

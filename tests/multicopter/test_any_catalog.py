@@ -78,7 +78,7 @@ def test_the_generator_makes_the_failing_kind():
 
 @pytest.mark.parametrize("layout", ["consistent", "compact"])
 def test_no_design_can_hover_is_infeasible_with_a_one_line_reason(layout):
-    from multicopter.constraints import hover_diagnosis
+    from multicopter.limit_checks import hover_diagnosis
 
     catalog = wide_catalog(12, 4, 2, 3)
     spec = Spec(4, 200.0, "price", layout, FLYABLE)

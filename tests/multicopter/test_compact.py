@@ -14,10 +14,11 @@ from multicopter.assumptions import paper_assumptions
 from multicopter.audit import Explainer, audit, format_audit
 from multicopter.catalog import paper_catalog
 from multicopter.cli import main
-from multicopter.constraints import DesignLimits, best_within_limits
+from multicopter.constraints import DesignLimits
 from multicopter.design import best, enumerate_designs, evaluate, objective
 from multicopter.errors import UserInputError
 from multicopter.formulation import OBJECTIVES, TEST_CASES, Spec, build
+from multicopter.limit_checks import best_within_limits
 from multicopter.synthetic import synthetic_catalog
 
 CATALOG = paper_catalog()

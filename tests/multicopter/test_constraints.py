@@ -22,16 +22,13 @@ from multicopter.constraints import (
     LIMIT_LABELS,
     DesignLimits,
     add_limit_arguments,
-    admissible_designs,
-    best_within_limits,
     check_actuators,
-    full_throttle,
-    limit_checks,
     limits_from_args,
 )
-from multicopter.design import enumerate_designs, objective
+from multicopter.design import enumerate_designs, full_throttle_point, objective
 from multicopter.errors import UserInputError
 from multicopter.formulation import Spec, build
+from multicopter.limit_checks import admissible_designs, best_within_limits, limit_checks
 from multicopter.synthetic import subset_catalog
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -117,7 +114,7 @@ def test_full_throttle_is_the_steady_state_of_eqs_3_to_6():
     for p in USER.propellers[::3]:
         for m in USER.motors[::2]:
             b = USER.batteries[4]
-            ft = full_throttle(p, m, b, A)
+            ft = full_throttle_point(p, m, b, A)
             omega = physics.TWO_PI * ft.speed_rps
             load = physics.torque_nm(p.cp, A.air_density_kg_m3, ft.speed_rps, p.diameter_m)
             np.testing.assert_allclose(m.kt_nm_per_a * ft.current_a, load, rtol=1e-12)

@@ -3,6 +3,7 @@
 import math
 
 import pytest
+from reworded import reworded_build
 
 from milp import LinExpr, Model
 from milp.oracle import solve
@@ -52,6 +53,17 @@ def test_tau_max_below_every_design_names_eq_41_and_the_time_constant_rows(tau_c
         "eq. 41 (τ ≤ τ_max = 0.03 s) conflicts with eqs. 13–14, 32–40: the fastest design has "
         f"τ = {fastest.time_constant_ms:.1f} ms (propeller {fastest.propeller}, motor "
         f"{fastest.motor}, battery {fastest.battery})")
+
+
+def test_a_reworded_provenance_changes_no_equation_of_the_diagnosis(tau_case, monkeypatch):
+    """The conflict's equations come from the rows' meta, not their words."""
+    _, d = tau_case
+    form = reworded_build(monkeypatch, CATALOG, ASSUMPTIONS.replace(max_time_constant_s=0.03),
+                          Spec(4, 0.0, "flight-time", "paper"))
+    again = diagnose(form)
+    assert again.equations == d.equations == [13, 14, *range(32, 41)]
+    assert [(c.key, c.equations) for c in again.conflicts] == \
+        [(c.key, c.equations) for c in d.conflicts]
 
 
 def test_the_tau_conflict_is_infeasible_and_irreducible_by_equation(tau_case):

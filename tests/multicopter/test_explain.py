@@ -4,9 +4,10 @@ import json
 import re
 
 import pytest
+from reworded import REWORDED, reworded_build
 
 from multicopter.assumptions import paper_assumptions
-from multicopter.audit import Explainer, cited_equations, format_explanation
+from multicopter.audit import Explainer, _structure, format_explanation
 from multicopter.catalog import paper_catalog
 from multicopter.cli import main
 from multicopter.errors import UserInputError
@@ -53,8 +54,9 @@ def test_every_row_of_the_paper_layout_is_explained(explainer):
         e = explainer.explain(r.label)
         assert e["kind"] == "row" and e["label"] == r.label
         assert e["equations"], r.label  # every row names its equation(s)
-        assert [q["number"] for q in e["equations"]] == cited_equations(
-            r.provenance.split(";")[0])
+        assert [q["number"] for q in e["equations"]] == [int(k) for k in r.meta["equations"]]
+        # the provenance says the same in words: its head cites the first equation
+        assert re.search(rf"\beqs?\. {e['equations'][0]['number']}\b", r.provenance), r.label
         for j in r.coefficients:  # the algebra names every column of the row
             assert re.search(rf"\b{names[j]}\b", e["algebra"]), (r.label, names[j])
         rule = r.meta.get("rule")
@@ -128,3 +130,22 @@ def test_cli_json_and_text(capsys):
     assert main(["explain", "nonsense-name", "--actuators", "4"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "no column, row, equation" in err[0]
+
+
+def test_a_reworded_provenance_drops_no_row_out_of_an_equation(explainer, monkeypatch):
+    """Equations are data (each row's meta["equations"]): with every provenance reworded so
+    that no equation number is left in it, `explain eq35` still finds all 480 rows, every
+    equation still finds the same rows, and the audit cites the same equations."""
+    reworded = Explainer(reworded_build(monkeypatch, CATALOG, ASSUMPTIONS,
+                                        Spec(4, 0.0, "flight-time", "paper")))
+    e = reworded.explain("eq35")
+    assert len(e["rows"]) == 480 and e["rules"] == {"rule 4": 480}
+    assert all(r["provenance"].startswith(REWORDED) for r in e["rows"])
+    assert reworded.by_equation.keys() == explainer.by_equation.keys()
+    for k, rows in explainer.by_equation.items():
+        assert reworded.by_equation[k] == rows, f"eq. {k}"
+    assert reworded.explain("eq20[p1].r3")["equations"] == \
+        explainer.explain("eq20[p1].r3")["equations"]
+    cites = {e["key"]: e["cites"] for e in _structure(reworded.form)["equations"]}
+    assert cites == {e["key"]: e["cites"] for e in _structure(explainer.form)["equations"]}
+    assert cites["eq35"] == list(range(32, 40))

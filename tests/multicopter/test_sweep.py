@@ -12,10 +12,11 @@ from multicopter.assumptions import paper_assumptions
 from multicopter.catalog import paper_catalog
 from multicopter.cli import main
 from multicopter.commands.catalog import template_catalog
-from multicopter.constraints import DesignLimits, admissible_designs, best_within_limits
+from multicopter.constraints import DesignLimits
 from multicopter.design import objective
 from multicopter.errors import UserInputError
 from multicopter.formulation import Spec
+from multicopter.limit_checks import admissible_designs, best_within_limits
 from multicopter.sweep import exact_front, pareto_front, parse_grid, payload_sweep, plot_sweep
 
 A = paper_assumptions()

@@ -1,0 +1,126 @@
+"""The designer limits evaluated exactly on a design, and the designs that meet them.
+
+:func:`limit_checks` is each limit of :class:`~multicopter.constraints.DesignLimits` at one
+exact :class:`~multicopter.design.DesignPoint` (the mirror of the MILP's ``limit_*`` rows of
+:mod:`multicopter.limit_rows`); :func:`admissible_designs` and :func:`best_within_limits`
+enumerate the designs that meet them; :func:`hover_diagnosis` says why no design hovers.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import physics
+from .assumptions import Assumptions
+from .catalog import Catalog
+from .constraints import LIMIT_LABELS, DesignLimits
+from .design import DesignPoint, best, enumerate_designs, full_throttle_point, hover_table
+from .formulation import Spec
+
+
+@dataclass(frozen=True)
+class LimitCheck:
+    """One limit at one design: the value, the bound, and whether it holds."""
+
+    label: str
+    value: float
+    bound: float
+    upper: bool  # value <= bound (True) or value >= bound (False)
+
+    @property
+    def holds(self) -> bool:
+        """Whether the design meets the limit."""
+        return self.value <= self.bound if self.upper else self.value >= self.bound
+
+
+def limit_checks(point: DesignPoint, catalog: Catalog, assumptions: Assumptions,
+                 limits: DesignLimits | None) -> list[LimitCheck]:
+    """Every limit that is set, evaluated exactly at one design (the MILP rows' mirror)."""
+    if not limits:
+        return []
+    p = catalog.propeller(point.propeller)
+    m = catalog.motor(point.motor)
+    b = catalog.battery(point.battery)
+    na = point.n_actuators
+    ft: physics.FullThrottle | None = None
+
+    def at_full() -> physics.FullThrottle:
+        nonlocal ft
+        if ft is None:
+            ft = full_throttle_point(p, m, b, assumptions)
+        return ft
+
+    out = []
+    if limits.min_flight_time_min is not None:
+        out.append(LimitCheck(LIMIT_LABELS[0], point.flight_time_min,
+                              limits.min_flight_time_min, upper=False))
+    if limits.max_time_constant_s is not None:
+        out.append(LimitCheck(LIMIT_LABELS[1], point.time_constant_s,
+                              limits.max_time_constant_s, upper=True))
+    if limits.motor_current is not None:
+        value = point.motor_current_a if limits.motor_current == "hover" else at_full().current_a
+        out.append(LimitCheck(LIMIT_LABELS[2], value, m.max_current_a, upper=True))
+    if limits.motor_power is not None:
+        value = (point.power_per_propeller_w if limits.motor_power == "hover"
+                 else at_full().electric_power_w)
+        out.append(LimitCheck(LIMIT_LABELS[3], value, m.max_power_w, upper=True))
+    if limits.battery_current is not None:
+        value = point.current_a if limits.battery_current == "hover" else na * at_full().current_a
+        out.append(LimitCheck(LIMIT_LABELS[4], value, b.max_current_a, upper=True))
+    if limits.min_thrust_to_weight is not None:
+        ratio = na * at_full().thrust_n / point.lift_force_n
+        out.append(LimitCheck(LIMIT_LABELS[5], ratio, limits.min_thrust_to_weight, upper=False))
+    if limits.max_price_usd is not None:
+        out.append(LimitCheck(LIMIT_LABELS[6], point.price_usd, limits.max_price_usd, upper=True))
+    if limits.max_mass_kg is not None:
+        out.append(LimitCheck(LIMIT_LABELS[7], point.total_mass_kg + point.payload_kg,
+                              limits.max_mass_kg, upper=True))
+    if limits.max_hover_throttle is not None:
+        out.append(LimitCheck(LIMIT_LABELS[8], point.hover_throttle, limits.max_hover_throttle,
+                              upper=True))
+    return out
+
+
+def within_limits(point: DesignPoint, catalog: Catalog, assumptions: Assumptions,
+                  limits: DesignLimits | None) -> bool:
+    """Whether a design meets every limit that is set (the paper's own constraints aside)."""
+    return all(c.holds for c in limit_checks(point, catalog, assumptions, limits))
+
+
+def admissible_designs(catalog: Catalog, assumptions: Assumptions, n_actuators: int,
+                       payload_kg: float, limits: DesignLimits | None) -> list[DesignPoint]:
+    """Every design that meets the paper's constraints (eqs. 41, 70–71) and the limits.
+
+    Enumeration order as :func:`multicopter.design.enumerate_designs`.
+    """
+    return [
+        d for d in enumerate_designs(catalog, assumptions, n_actuators, payload_kg)
+        if d.feasible and within_limits(d, catalog, assumptions, limits)
+    ]
+
+
+def best_within_limits(catalog: Catalog, assumptions: Assumptions, spec: Spec
+                       ) -> tuple[DesignPoint | None, list[DesignPoint]]:
+    """The exact optimum of a spec under its limits, and its ties (``(None, [])`` if none)."""
+    designs = admissible_designs(catalog, assumptions, spec.n_actuators, spec.payload_kg,
+                                 spec.limits)
+    if not designs:
+        return None, []
+    return best(designs, spec.objective)
+
+
+def hover_diagnosis(catalog: Catalog, assumptions: Assumptions, spec: Spec) -> str | None:
+    """One line when no design of the catalog can hover within the spec's throttle limit."""
+    limit = spec.limits.max_hover_throttle if spec.limits else None
+    if limit is None:
+        return None
+    throttle = hover_table(catalog, assumptions, spec.n_actuators, spec.payload_kg).throttle
+    least = float(throttle.min())
+    if least <= limit:
+        return None
+    p, m, b = (int(v) + 1 for v in np.unravel_index(int(np.argmin(throttle)), throttle.shape))
+    return (f"no design can hover at {spec.payload_kg:g} kg with N_a = {spec.n_actuators}: the "
+            f"best, ({p}, {m}, {b}), needs {100 * least:.0f} % throttle (limit "
+            f"{100 * limit:g} %)")
