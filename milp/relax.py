@@ -49,7 +49,7 @@ import math
 import os
 import sys
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol
 
 import numpy as np
@@ -57,9 +57,6 @@ import scipy.sparse as sp
 from scipy.optimize import linprog
 
 from .errors import ModelError, SolverError
-
-#: The LP statuses a backend reports.
-LP_STATUSES = ("optimal", "infeasible", "unbounded", "time_limit", "error")
 
 
 @dataclass
@@ -633,7 +630,6 @@ class Relaxed:
     lp_solves: int = 1
     message: str = ""
     reduced_costs: np.ndarray | None = None
-    extra: dict[str, Any] = field(default_factory=dict)
 
 
 #: At most this many rounds of cut separation (and LP re-solves) at one node.
@@ -883,7 +879,6 @@ class QPRelaxation:
             self.value(xhat),
             None,
             solves,
-            extra={"osqp_status": str(res.info.status)},
         )
 
     def recheck(

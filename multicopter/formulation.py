@@ -392,8 +392,8 @@ class _Builder:
     """
 
     def __init__(self, catalog: Catalog, assumptions: Assumptions, spec: Spec, layout: Layout):
-        self.cat = catalog
-        self.a = assumptions
+        self.catalog = catalog
+        self.assumptions = assumptions
         self.spec = spec
         self.layout = layout
         self.model = Model(
@@ -538,8 +538,8 @@ class _Builder:
             self.model,
             self.layout,
             self.spec,
-            self.cat,
-            self.a,
+            self.catalog,
+            self.assumptions,
             self.prop_select,
             self.motor_select,
             self.battery_select,
@@ -552,7 +552,7 @@ class _Builder:
     def limit_columns(self) -> LimitColumns:
         """The columns and constants the designer-limit rows are written on."""
         return LimitColumns(
-            model=self.model, catalog=self.cat, assumptions=self.a,
+            model=self.model, catalog=self.catalog, assumptions=self.assumptions,
             n_actuators=self.n_actuators, payload_kg=self.spec.payload_kg,
             take_off_mass=self.x(1), price=self.x(3), lift_force=self.x(4),
             time_constant=self.x(16), time_constant_per_s=MS_PER_S,
@@ -621,7 +621,7 @@ class _Builder:
         x7 = self.x(7)
         self.frame_lengths()
         self.bound(x7, *_interval(lf))
-        mass_per_length = self.a.frame_mass_per_length_kg_m
+        mass_per_length = self.assumptions.frame_mass_per_length_kg_m
         na = self.n_actuators
         self.eq(self.x(8), mass_per_length * na * x7, "eq26",
                 "eq. 26: frame weight x8 = m_F N_a x7", _equations(26))
@@ -637,12 +637,12 @@ class _Builder:
         lo2, hi2 = self.model.bounds(x2)
         lo8, hi8 = self.model.bounds(x8)
         self.bound(x1, lo2 + lo8 + min(mb), hi2 + hi8 + max(mb))
-        g, payload = self.a.gravity_m_s2, self.spec.payload_kg
+        g, payload = self.assumptions.gravity_m_s2, self.spec.payload_kg
         self.eq(x4, g * x1 + g * payload, "eq19", f"eq. 19: force to lift (m_L = {payload:g} kg)",
                 _equations(19))
         lo1, hi1 = self.model.bounds(x1)
         self.bound(x4, (lo1 + payload) * g, (hi1 + payload) * g)
-        rho = self.a.air_density_kg_m3
+        rho = self.assumptions.air_density_kg_m3
         zs = self.block("n2_per_prop")
         his = []
         for i, (z, d, p) in enumerate(zip(zs, self.prop_select, self.props, strict=True)):
@@ -655,7 +655,7 @@ class _Builder:
         self.bound(self.x(5), min(h[0] for h in his), max(h[1] for h in his))
 
     def inertias(self) -> None:
-        J = []
+        inertia_columns = []
         for key, sel, comps in (
             ("motor_inertia", self.motor_select, self.motors),
             ("prop_inertia", self.prop_select, self.props),
@@ -667,8 +667,9 @@ class _Builder:
                 self.eq(v, inertia * d, f"eq{first}[{key[0]}{i + 1}]",
                         f"eq. {first}–{first + 1}: J of {key.split('_')[0]} {i + 1}",
                         _equations(first, first + 1))
-                J.append(v)
-        self.eq(self.x(15), LinExpr.sum(J), "eq31", "eq. 31: J_m + J_p", _equations(31))
+                inertia_columns.append(v)
+        self.eq(self.x(15), LinExpr.sum(inertia_columns), "eq31", "eq. 31: J_m + J_p",
+                _equations(31))
         jm = [motor.inertia_kg_m2 * KG_CM2_PER_KG_M2 for motor in self.motors]
         jp = [p.inertia_kg_m2 * KG_CM2_PER_KG_M2 for p in self.props]
         self.bound(self.x(15), min(jm) + min(jp), max(jm) + max(jp))
@@ -678,7 +679,7 @@ class _Builder:
         zs, taus = self.time_constant_columns()
         self.eq(self.x(16), LinExpr.sum(zs), "eq40", "eq. 40: time constant", _equations(40))
         self.bound(self.x(16), min(taus), max(taus))
-        tau_max = self.a.max_time_constant_s
+        tau_max = self.assumptions.max_time_constant_s
         if math.isfinite(tau_max):
             self.model.add_row(self.x(16), "<=", tau_max * MS_PER_S, label="eq41",
                                provenance=f"eq. 41: τ ≤ τ_max = {tau_max:g} s",
@@ -693,7 +694,7 @@ class _Builder:
         self.pwl["n3"] = self.approximate_n_cubed(x5, x6, n2_max, design_n2)
 
     def power_current_flight_time(self) -> None:
-        rho = self.a.air_density_kg_m3
+        rho = self.assumptions.air_density_kg_m3
         x6, x17, x18 = self.x(6), self.x(17), self.x(18)
         _, n3_max = self.model.bounds(x6)
         ws = self.block("power")
@@ -721,7 +722,7 @@ class _Builder:
         imax = []
         for i, (v, d, b) in enumerate(zip(cur, self.battery_select, self.batteries,
                                           strict=True)):
-            volt = b.voltage_v * self.a.current_voltage_factor
+            volt = b.voltage_v * self.assumptions.current_voltage_factor
             k = self.n_actuators / volt
             imax.append(k * max(wmax))
             self.bound(v, 0, k * max(wmax))
@@ -731,7 +732,7 @@ class _Builder:
         self.eq(x18, LinExpr.sum(cur), "eq69", "eq. 69: current", _equations(69))
         self.bound(x18, 0, max(imax))
         # eqs. 70–71: required Ah; eq. 71 as the inequality it must be (erratum)
-        tf = self.a.required_flight_time_min
+        tf = self.assumptions.required_flight_time_min
         self.eq(self.x(19), (tf / 60.0) * x18, "eq70",
                 f"eq. 70: required Ah for T_F = {tf:g} min", _equations(70))
         self.bound(self.x(19), 0, tf / 60.0 * max(imax))
@@ -756,7 +757,7 @@ class _Builder:
         """Eqs. 42–59: arm distances, their squares, actuator and frame inertias."""
         x7 = self.x(7)
         lf_max = max(self.arm_lengths)
-        theta = physics.arm_angles_rad(self.n_actuators, self.a.arm_angle_offset)
+        theta = physics.arm_angles_rad(self.n_actuators, self.assumptions.arm_angle_offset)
         coef = {"roll": np.abs(np.sin(theta)), "pitch": np.abs(np.cos(theta))}
         for c in coef.values():  # cos(π/2) = 6e-17 is an arm on the axis: make it exactly 0
             c[c < 1e-12] = 0.0
@@ -962,7 +963,7 @@ class _ConsistentBuilder(_Builder):
                      ) -> tuple[list[Any], list[Any]]:
         """One rule-4 product per (propeller, motor) pair and one rule-1 product per
         propeller, as eqs. 46–57 ask."""
-        unit, mass_per_length = KG_CM2_PER_KG_M2, self.a.frame_mass_per_length_kg_m
+        unit, mass_per_length = KG_CM2_PER_KG_M2, self.assumptions.frame_mass_per_length_kg_m
         pairs = self._pairs()
         acts = self.block(f"act_{axis}_inertia")[k * len(pairs):(k + 1) * len(pairs)]
         masses = [unit * (p.mass_kg + motor.mass_kg) for p, motor in pairs]
@@ -1017,7 +1018,7 @@ class _PaperBuilder(_ConsistentBuilder):
     def arm_inertias(self, axis: str, k: int, d2k: Var, hi_d2: float, eqs: tuple[int, ...]
                      ) -> tuple[list[Any], list[Any]]:
         """One column per arm (Table 4): each product a conditional equality on it."""
-        unit, mass_per_length = KG_CM2_PER_KG_M2, self.a.frame_mass_per_length_kg_m
+        unit, mass_per_length = KG_CM2_PER_KG_M2, self.assumptions.frame_mass_per_length_kg_m
         v = self.block(f"act_{axis}_inertia")[k]
         pairs = self._pairs()
         masses = [unit * (p.mass_kg + motor.mass_kg) for p, motor in pairs]
@@ -1133,7 +1134,7 @@ class _CompactBuilder(_ConsistentBuilder):
 
         Returns the arm's actuator and frame inertia as expressions [kg·cm²].
         """
-        unit, mass_per_length = KG_CM2_PER_KG_M2, self.a.frame_mass_per_length_kg_m
+        unit, mass_per_length = KG_CM2_PER_KG_M2, self.assumptions.frame_mass_per_length_kg_m
         n_props, n_motors = len(self.props), len(self.motors)
         us = self.block(f"{axis}_prop_dist2")[k * n_props:(k + 1) * n_props]
         vs = self.block(f"{axis}_motor_dist2")[k * n_motors:(k + 1) * n_motors]

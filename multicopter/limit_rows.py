@@ -162,49 +162,49 @@ class _LimitRows:
         self.cols = columns
         self.model = columns.model
         self.limits = limits
-        self.cat = columns.catalog
-        self.a = columns.assumptions
+        self.catalog = columns.catalog
+        self.assumptions = columns.assumptions
         self.na = columns.n_actuators
         self.payload = columns.payload_kg
-        self.props = list(self.cat.propellers)
-        self.motors = list(self.cat.motors)
-        self.batteries = list(self.cat.batteries)
+        self.props = list(self.catalog.propellers)
+        self.motors = list(self.catalog.motors)
+        self.batteries = list(self.catalog.batteries)
         self.n2 = columns.n2_per_prop
         self.prop_select = columns.prop_select
         self.motor_select = columns.motor_select
         self.battery_select = columns.battery_select
-        self.rho = self.a.air_density_kg_m3
-        self.volts = [self.a.current_voltage_factor * b.voltage_v for b in self.batteries]
+        self.rho = self.assumptions.air_density_kg_m3
+        self.volts = [self.assumptions.current_voltage_factor * b.voltage_v for b in self.batteries]
         self._full_throttle: list[tuple[Var, physics.FullThrottle, float]] | None = None
         self.labels: list[str] = []
 
     def write(self) -> list[str]:
-        L = self.limits
-        if L.min_flight_time_min is not None:
-            self.min_flight_time(L.min_flight_time_min)
-        if L.max_time_constant_s is not None:
-            tau = L.max_time_constant_s
+        limits = self.limits
+        if limits.min_flight_time_min is not None:
+            self.min_flight_time(limits.min_flight_time_min)
+        if limits.max_time_constant_s is not None:
+            tau = limits.max_time_constant_s
             self.row(self.cols.time_constant, "<=", tau * self.cols.time_constant_per_s,
                      LIMIT_LABELS[1], f"time constant ≤ {tau * 1e3:g} ms",
                      " (x16 of eq. 40 ≤ τ_max)")
-        if L.motor_current is not None:
-            self.motor_current(L.motor_current)
-        if L.motor_power is not None:
-            self.motor_power(L.motor_power)
-        if L.battery_current is not None:
-            self.battery_current(L.battery_current)
-        if L.min_thrust_to_weight is not None:
-            self.thrust_to_weight(L.min_thrust_to_weight)
-        if L.max_price_usd is not None:
-            self.row(self.cols.price, "<=", L.max_price_usd, LIMIT_LABELS[6],
-                     f"price ≤ {L.max_price_usd:g} USD", " (x3 of eq. 18)")
-        if L.max_mass_kg is not None:
-            mass = L.max_mass_kg
+        if limits.motor_current is not None:
+            self.motor_current(limits.motor_current)
+        if limits.motor_power is not None:
+            self.motor_power(limits.motor_power)
+        if limits.battery_current is not None:
+            self.battery_current(limits.battery_current)
+        if limits.min_thrust_to_weight is not None:
+            self.thrust_to_weight(limits.min_thrust_to_weight)
+        if limits.max_price_usd is not None:
+            self.row(self.cols.price, "<=", limits.max_price_usd, LIMIT_LABELS[6],
+                     f"price ≤ {limits.max_price_usd:g} USD", " (x3 of eq. 18)")
+        if limits.max_mass_kg is not None:
+            mass = limits.max_mass_kg
             self.row(self.cols.take_off_mass, "<=", mass - self.payload, LIMIT_LABELS[7],
                      f"take-off mass x1 + m_L ≤ {mass:g} kg", " (x1 of eq. 17, "
                      f"m_L = {self.payload:g} kg)")
-        if L.max_hover_throttle is not None:
-            self.hover_throttle(L.max_hover_throttle)
+        if limits.max_hover_throttle is not None:
+            self.hover_throttle(limits.max_hover_throttle)
         return self.labels
 
     # -- helpers --
@@ -239,7 +239,8 @@ class _LimitRows:
                     f"{self.cols.layout} layout does not have: use --layout consistent"
                 )
             self._full_throttle = [
-                (t.column, full_throttle_point(t.propeller, t.motor, t.battery, self.a), t.tau)
+                (t.column, full_throttle_point(t.propeller, t.motor, t.battery,
+                                               self.assumptions), t.tau)
                 for t in self.cols.triples]
         return self._full_throttle
 
@@ -265,7 +266,7 @@ class _LimitRows:
 
     def motor_current(self, point: str) -> None:
         _require_some((motor.max_current_a for motor in self.motors), "--motor-current-limit",
-                      "max_current_a", self.cat)
+                      "max_current_a", self.catalog)
         if point == "hover":
             # the load torque of eq. 3 is linear in n²: T = (C_p ρ D⁵ / 2π) n²
             lhs = self.hover_n2([float(physics.torque_nm(p.cp, self.rho, 1.0, p.diameter_m))
@@ -291,7 +292,7 @@ class _LimitRows:
 
     def motor_power(self, point: str) -> None:
         _require_some((motor.max_power_w for motor in self.motors), "--motor-power-limit",
-                      "max_power_w", self.cat)
+                      "max_power_w", self.catalog)
         if point == "hover":
             lhs = self.hover_n2([(p.cp * self.rho * p.diameter_m**5) ** (2 / 3)
                                  for p in self.props])
@@ -315,7 +316,7 @@ class _LimitRows:
 
     def battery_current(self, point: str) -> None:
         _require_some((b.max_current_a for b in self.batteries), "--battery-current-limit",
-                      "max_current_a", self.cat)
+                      "max_current_a", self.catalog)
         if point == "hover":
             lhs = self.hover_n2([(self.na * p.cp * self.rho * p.diameter_m**5) ** (2 / 3)
                                  for p in self.props])

@@ -15,15 +15,20 @@ constants (m, M, ε, …). Rule 1, for example, is written in :mod:`milp.rules.r
 
 which is the paper's table, read as Python: the slots and constants below overload ``+``,
 ``−``, ``·`` and the comparisons, so each line builds a :class:`Row` (nothing is computed
-yet). A :class:`Table` then does two things with its rows:
+yet). A :class:`Table` then does three things with its rows:
 
 - :meth:`Table.forms` prints them (``"−m·δ + z ≤ f(x) − m"``), for ``explain`` and audits;
 - :meth:`Table.block` writes them for k applications of the rule at once: the slots get
   columns (arrays with one entry per application) and the constants get numbers, and
-  the rows come out as CSR arrays, every application's rows in table order.
+  the rows come out as CSR arrays, every application's rows in table order (the form for
+  hundreds of applications: a piecewise-linear approximation's regions);
+- :meth:`Table.rows_for` writes them for one application as plain lists, by a small Python
+  function the table generates from its rows when it is made (:attr:`Table.source` shows
+  it): cheaper than arrays for a handful of rows.
 
 Every form of a rule (one application, a batch of them, the regions of a piecewise-linear
-approximation) goes through :meth:`Table.block`, so a rule's rows are spelled once.
+approximation) goes through one of the two, both read off the same rows, so a rule's rows
+are spelled once (the tests check that the two write the same numbers to the last bit).
 
 Moving terms over. A row is stored as ``lower ≤ Σ aⱼ xⱼ ≤ upper``: the slots of the right
 side move to the left with their sign flipped, the constants of both sides go to the bound
@@ -211,10 +216,6 @@ class Row:
 # ----------------------------------------------------------------------------
 # Reading a row: its slots with their coefficients, and its constants
 # ----------------------------------------------------------------------------
-
-# A coefficient: an expression of constants and numbers only (or None: absent).
-Coefficient = Expr
-
 
 def _is_number(e: Expr, value: float) -> bool:
     return isinstance(e, _Num) and e.value == value
@@ -558,10 +559,6 @@ class Table:
     def forms(self) -> list[str]:
         """Each row in the paper's notation, as the table writes it."""
         return [r.text() for r in self.rows]
-
-    def count(self, n_each: int = 1) -> int:
-        """The number of rows one application writes when its ``each`` list has n_each columns."""
-        return sum(n_each if c.each is not None else 1 for c in self._compiled)
 
     @property
     def source(self) -> str:

@@ -436,6 +436,46 @@ def test_products_write_what_one_call_per_item_writes():
         rules.products(Model(), [], labels=["a"], provenances=[""])
 
 
+def test_large_batches_write_what_one_call_per_item_writes():
+    """Beyond a few items a batch is written as arrays (Table.block), one call per item as lists
+    (Table.rows_for): the same rows to the last bit, for items of several shapes in a row."""
+    lows = np.random.default_rng(7).uniform(-2, 1, 4)
+
+    def columns(model):
+        xs = [model.add_column(f"x{i}", float(lo), float(lo) + 2.0) for i, lo in enumerate(lows)]
+        zs = [model.add_column(f"z{i}", -50.0, 50.0) for i in range(30)]
+        return xs, zs, deltas_for(model, 4)
+
+    def f(xs, i):
+        return (i % 3) * xs[i % 4] - 0.5 * xs[(i + 1) % 4] + 0.25 * i - 1.0
+
+    single, batch = Model(), Model()
+    for model, one in ((single, True), (batch, False)):
+        xs, zs, ds = columns(model)
+        prods = [(zs[i], ds[i % 4], f(xs, i)) for i in range(20)]
+        alls = [(zs[i], ds[: 1 + i % 3], f(xs, i)) for i in range(20)]
+        conds = [(xs[i % 4] + zs[i], f(xs, i), ds[i % 2: 2 + i % 2]) for i in range(20)]
+        labels = [f"{i}" for i in range(20)]
+        if one:
+            for i, (z, d, g) in enumerate(prods):
+                product(model, z, d, g, label=f"p{i}", provenance="p")
+            for i, (z, d, g) in enumerate(alls):
+                product_all(model, z, d, g, label=f"a{i}", provenance="a")
+            for i, (lhs, g, d) in enumerate(conds):
+                conditional_equality(model, lhs, g, d, label=f"c{i}", provenance="c")
+        else:
+            rules.products(model, prods, labels=[f"p{k}" for k in labels],
+                           provenances=["p"] * 20)
+            product_alls(model, alls, labels=[f"a{k}" for k in labels], provenances=["a"] * 20)
+            conditional_equalities(model, conds, labels=[f"c{k}" for k in labels],
+                                   provenances=["c"] * 20)
+    assert batch.num_rows == single.num_rows > 200
+    assert batch.rows() == single.rows()
+    for a, b in zip(batch.rows(), single.rows(), strict=True):  # signed zeros too
+        assert (math.copysign(1.0, a.upper), list(a.coefficients.items())) == \
+            (math.copysign(1.0, b.upper), list(b.coefficients.items()))
+
+
 def test_each_table_prints_the_rows_it_writes():
     """A table's printed forms are its rows: rule 1 as the paper writes it, and the row an
     application writes is the form with the numbers put in."""
