@@ -644,13 +644,15 @@ class _Builder:
         self.bound(x4, (lo1 + payload) * g, (hi1 + payload) * g)
         rho = self.assumptions.air_density_kg_m3
         zs = self.block("n2_per_prop")
-        his = []
-        for i, (z, d, p) in enumerate(zip(zs, self.prop_select, self.props, strict=True)):
+        his, items = [], []
+        for z, d, p in zip(zs, self.prop_select, self.props, strict=True):
             k = 1.0 / (self.n_actuators * rho * p.ct * p.diameter_m**4)
             self.bound(z, 0, k * (hi1 + payload) * g)
             his.append((k * (lo1 + payload) * g, k * (hi1 + payload) * g))
-            rules.product(self.model, z, d, k * x4, label=f"eq20[p{i + 1}]",
-                          provenance=f"eq. 20–21: n² if propeller {i + 1}", meta=_equations(20, 21))
+            items.append((z, d, k * x4))
+        rules.products(self.model, items, labels=[f"eq20[p{i + 1}]" for i in range(len(zs))],
+                       provenances=[f"eq. 20–21: n² if propeller {i + 1}" for i in range(len(zs))],
+                       meta=_equations(20, 21))
         self.eq(self.x(5), LinExpr.sum(zs), "eq22", "eq. 22: n²", _equations(22))
         self.bound(self.x(5), min(h[0] for h in his), max(h[1] for h in his))
 
@@ -698,14 +700,16 @@ class _Builder:
         x6, x17, x18 = self.x(6), self.x(17), self.x(18)
         _, n3_max = self.model.bounds(x6)
         ws = self.block("power")
-        wmax = []
+        wmax, items, provenances = [], [], []
         for i, (w, d, p) in enumerate(zip(ws, self.prop_select, self.props, strict=True)):
             k = p.cp * rho * p.diameter_m**5
             wmax.append(k * n3_max)
             self.bound(w, 0, k * n3_max)
-            rules.product(self.model, w, d, k * x6, label=f"eq61[p{i + 1}]",
-                          provenance=f"eqs. 61–62: power if propeller {i + 1} "
-                          f"(C_p,{i + 1} ρ D⁵ = {k:.6g})", meta=_equations(61, 62))
+            items.append((w, d, k * x6))
+            provenances.append(f"eqs. 61–62: power if propeller {i + 1} "
+                               f"(C_p,{i + 1} ρ D⁵ = {k:.6g})")
+        rules.products(self.model, items, labels=[f"eq61[p{i + 1}]" for i in range(len(ws))],
+                       provenances=provenances, meta=_equations(61, 62))
         self.eq(x17, LinExpr.sum(ws), "eq63", "eq. 63: propeller power", _equations(63))
         self.bound(x17, 0, max(wmax))
         # eqs. 64–66: battery capacity
@@ -719,16 +723,17 @@ class _Builder:
         self.bound(self.x(20), *_interval([b.capacity_ah for b in self.batteries]))
         # eqs. 67–69: current
         cur = self.block("current")
-        imax = []
+        imax, items, provenances = [], [], []
         for i, (v, d, b) in enumerate(zip(cur, self.battery_select, self.batteries,
                                           strict=True)):
             volt = b.voltage_v * self.assumptions.current_voltage_factor
             k = self.n_actuators / volt
             imax.append(k * max(wmax))
             self.bound(v, 0, k * max(wmax))
-            rules.product(self.model, v, d, k * x17, label=f"eq67[b{i + 1}]",
-                          provenance=f"eqs. 67–68: current if battery {i + 1} "
-                          f"(V = {volt:.4g} V)", meta=_equations(67, 68))
+            items.append((v, d, k * x17))
+            provenances.append(f"eqs. 67–68: current if battery {i + 1} (V = {volt:.4g} V)")
+        rules.products(self.model, items, labels=[f"eq67[b{i + 1}]" for i in range(len(cur))],
+                       provenances=provenances, meta=_equations(67, 68))
         self.eq(x18, LinExpr.sum(cur), "eq69", "eq. 69: current", _equations(69))
         self.bound(x18, 0, max(imax))
         # eqs. 70–71: required Ah; eq. 71 as the inequality it must be (erratum)
@@ -742,14 +747,14 @@ class _Builder:
                            meta=_equations(71))
         # eqs. 72–74: inverse flight time
         inv = self.block("inv_flight_time")
-        fmax = []
-        for i, (v, d, b) in enumerate(zip(inv, self.battery_select, self.batteries,
-                                          strict=True)):
+        fmax, items = [], []
+        for v, d, b in zip(inv, self.battery_select, self.batteries, strict=True):
             fmax.append(max(imax) / b.capacity_ah)
             self.bound(v, 0, fmax[-1])
-            rules.product(self.model, v, d, x18 / b.capacity_ah, label=f"eq72[b{i + 1}]",
-                          provenance=f"eqs. 72–73: 1/flight time if battery {i + 1}",
-                          meta=_equations(72, 73))
+            items.append((v, d, x18 / b.capacity_ah))
+        rules.products(self.model, items, labels=[f"eq72[b{i + 1}]" for i in range(len(inv))],
+                       provenances=[f"eqs. 72–73: 1/flight time if battery {i + 1}"
+                                    for i in range(len(inv))], meta=_equations(72, 73))
         self.eq(self.x(21), LinExpr.sum(inv), "eq74", "eq. 74: 1/flight time", _equations(74))
         self.bound(self.x(21), 0, max(fmax))
 

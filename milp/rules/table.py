@@ -586,9 +586,9 @@ class Table:
 
     def _matrix(self, items: Items) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
                                               list[int]]:
-        """Every application's rows as one line of a matrix: (indices, data) of shape (k, E)
-        for the E entries, (lower, upper) of shape (k, R) for the R rows, and each row's
-        length."""
+        """Every application's rows as one column of a matrix: (indices, data) of shape (E, k)
+        for the E entries, (lower, upper) of shape (R, k) for the R rows, and each row's
+        length. (Entry-major, so that each entry is one contiguous write.)"""
         k = items.k
         entries: list[tuple[Any, Any]] = []  # (column, coefficient) of each entry, all k at once
         lengths: list[int] = []
@@ -601,15 +601,15 @@ class Table:
                 entries += row
                 lengths.append(len(row))
                 bounds.append(sides)
-        indices = np.empty((k, len(entries)), dtype=np.int64)
-        data = np.empty((k, len(entries)))
+        indices = np.empty((len(entries), k), dtype=np.int64)
+        data = np.empty((len(entries), k))
         for e, (col, coefficient) in enumerate(entries):
-            indices[:, e] = col
-            data[:, e] = coefficient
-        lower, upper = np.empty((k, len(bounds))), np.empty((k, len(bounds)))
+            indices[e] = col
+            data[e] = coefficient
+        lower, upper = np.empty((len(bounds), k)), np.empty((len(bounds), k))
         for r, (lo, hi) in enumerate(bounds):
-            lower[:, r] = lo
-            upper[:, r] = hi
+            lower[r] = lo
+            upper[r] = hi
         return indices, data, lower, upper, lengths
 
     @staticmethod
@@ -655,8 +655,9 @@ def side_by_side(parts: Sequence[tuple[Table, Items]]) -> Block:
     if any(items.k != k for _, items in parts):
         raise ValueError("side_by_side: every part needs the same number of applications")
     matrices = [table._matrix(items) for table, items in parts]
+    # application-major: application j's entries (rows) are column j of each matrix, in turn
     indices, data, lower, upper = (
-        np.hstack([mx[j] for mx in matrices]) if len(matrices) > 1 else matrices[0][j]
+        (np.vstack([mx[j] for mx in matrices]) if len(matrices) > 1 else matrices[0][j]).T
         for j in range(4))
     lengths = [n for mx in matrices for n in mx[4]]
     indptr = np.zeros(k * len(lengths) + 1, dtype=np.int64)
