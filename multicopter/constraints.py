@@ -1,60 +1,48 @@
-"""Designer limits: optional constraints beyond the paper's, each a labeled row family.
+"""Designer limits as data: optional constraints beyond the paper's, and their flags.
 
 The paper's model (eqs. 12–74) imposes only T_F (eqs. 70–71) and τ_max (eq. 41). A designer
-with datasheets needs more; :class:`DesignLimits` collects them, :func:`add_limit_rows` writes
-them into the MILP (called at the end of :func:`multicopter.formulation.build` when
-``Spec.limits`` is set), and :func:`limit_checks` evaluates the same limits on an exact
-:class:`~multicopter.design.DesignPoint`, so that the MILP and exhaustive enumeration
-(:func:`admissible_designs`, :func:`best_within_limits`) solve the same problem.
+with datasheets needs more; :class:`DesignLimits` collects them (each value checked when it is
+made), :func:`add_limit_arguments` and :func:`limits_from_args` are their command-line flags.
+Three modules give each limit its meaning, all from this data, so that the MILP and the
+exhaustive enumeration solve the same problem:
 
-Which quantity each limit constrains, and the row that does it (``limit_*`` labels):
+- :mod:`multicopter.limit_checks`: each limit evaluated exactly on a design
+  (:func:`~multicopter.limit_checks.limit_checks`), and the designs that meet them all;
+- :mod:`multicopter.limit_rows`: each limit as a MILP row (``limit_*`` labels, with the
+  derivation of every row), written at the end of :func:`multicopter.formulation.build` when
+  ``Spec.limits`` is set;
+- :func:`multicopter.physics.full_throttle`: the full-throttle operating point that the
+  ``full-throttle`` limits and the thrust-to-weight ratio use.
+
+The limits and the quantity each constrains:
 
 ``limit_min_flight_time``
-    flight time 60 C_b / I ≥ T_min at hover. Equivalent to x₂₁ ≤ 60 / T_min, but x₂₁ passes
-    through the piecewise-linear n³ of eq. 60; the row is written on the hover n² instead
-    (x₂₂…, exact: eqs. 19–21 are linear in the masses), using I = N_a C_p ρ D⁵ n³ / V:
-    Σ_p (N_a C_p ρ D_p⁵)^(2/3) n²_p ≤ Σ_b (60 C_b V_b / T_min)^(2/3) δ_b.
+    the flight time 60 C_b / I at hover ≥ T_min.
 ``limit_max_time_constant``
     x₁₆ ≤ τ_max (x₁₆ is exact: one constant per triple, eqs. 35–40).
 ``limit_motor_current``
     ``hover`` (default): the armature current of each motor while hovering, i = T / K_t with
     the load torque T = C_p ρ n² D⁵ / 2π of eq. 3 (what :attr:`DesignPoint.motor_current_a`
-    reports), against the motor's i_max of Table 5 read as a continuous rating:
-    Σ_p (C_p ρ D_p⁵ / 2π) n²_p ≤ Σ_m K_t,m i_max,m δ_m.
-    ``full-throttle``: the current of the motor at the full battery voltage (see
-    :func:`full_throttle`), against i_max read as the burst rating.
+    reports), against the motor's i_max of Table 5 read as a continuous rating.
+    ``full-throttle``: the current of the motor at the full battery voltage, against i_max
+    read as the burst rating.
 ``limit_motor_power``
     ``hover``: the power per propeller x₁₇ (eq. 63, taken as the motor's electric power as
-    eq. 67 does) ≤ P_max of the selected motor, written exactly on n²:
-    Σ_p (C_p ρ D_p⁵)^(2/3) n²_p ≤ Σ_m P_max,m^(2/3) δ_m.
-    ``full-throttle``: the electric input V i at full throttle ≤ P_max.
+    eq. 67 does) ≤ P_max of the selected motor. ``full-throttle``: the electric input V i at
+    full throttle ≤ P_max.
 ``limit_battery_current``
-    ``hover``: the total current x₁₈ = N_a x₁₇ / V (eqs. 67–69) ≤ B_max of the selected battery
-    (Table 6), exactly on n²: Σ_p (N_a C_p ρ D_p⁵)^(2/3) n²_p ≤ Σ_b (B_max,b V_b)^(2/3) δ_b.
-    ``full-throttle``: N_a times the full-throttle motor current ≤ B_max.
+    ``hover``: the total current x₁₈ = N_a x₁₇ / V (eqs. 67–69) ≤ B_max of the selected
+    battery (Table 6). ``full-throttle``: N_a times the full-throttle motor current ≤ B_max.
 ``limit_min_thrust_to_weight``
-    N_a F_max / (g (x₁ + m_L)) ≥ r, with F_max the static thrust at full throttle (below).
+    N_a F_max / (g (x₁ + m_L)) ≥ r, with F_max the static thrust at full throttle.
 ``limit_max_price``
     x₃ ≤ price_max (eq. 18, propellers included).
 ``limit_max_mass``
     take-off mass x₁ + m_L ≤ m_max (x₁ of eq. 17 is the vehicle without payload).
-
-Full throttle (:func:`full_throttle`): the motor at the battery voltage V of eq. 67 (the
-datasheet B_V times the fitted voltage factor), at 100 % duty, in steady state, drives the
-propeller at the speed where the motor torque K_t (V − K_e ω) / R_a (eqs. 4–6, K_e = K_t)
-balances the load torque C_p ρ n² D⁵ / 2π (eq. 3); the thrust there (eq. 1) is F_max and the
-current is drawn from the battery unchanged. One constant per (propeller, motor, battery), like
-the time constants of eqs. 32–39; the rows reach it through the time-constant columns of
-eq. 35, z_t = τ_t · δ_p δ_m δ_b (rule 4): at an integer point z_t / τ_t is 1 for the selected
-triple and 0 for the others, so Σ_t (c_t / τ_t) z_t is the selected triple's constant c_t.
-
-Every row is ≤ (or ≥) between a one-hot sum and a one-hot sum: no big-M is needed, the rows
-hold exactly at integer points, and the MILP and the exact evaluator agree to rounding (the
-piecewise-linear approximations do not enter). Components whose datasheet gives no limit
-(an empty cell, infinity) get a coefficient at the largest value the catalog can produce, so
-their term never binds.
+``limit_max_hover_throttle``
+    the hover voltage (eqs. 4–6 with the full weight, frame included) at most F times the
+    pack voltage of eq. 67: a design the pack cannot hold in hover is not a design.
 """
-
 from __future__ import annotations
 
 import argparse

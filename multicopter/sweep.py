@@ -7,7 +7,7 @@ of each. :func:`pareto_front` finds the non-dominated designs of two objectives 
 (eqs. 42–45, 60): their error, which reorders designs whose objectives are closer than it, and
 the ε of their rules 19a/19b, which makes a design whose n² lies within ε of a breakpoint
 infeasible in the MILP (about 0.5 % of the example catalog's designs). The designer limits are
-written exactly (:mod:`multicopter.constraints`).
+written exactly (:mod:`multicopter.limit_rows`).
 
 The ε-constraint method, for objectives f₁, f₂ (both minimised; "max flight time" is
 min x₂₁):
