@@ -26,6 +26,7 @@ columns are scaled, and :meth:`Formulation.si` converts back.
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -381,7 +382,7 @@ def _equations(*numbers: int | range) -> dict[str, tuple[str, ...]]:
     return {"equations": tuple(out)}
 
 
-class _Builder:
+class _Builder(ABC):
     """Writes the columns and rows of every layout; one method per group of equations.
 
     The layout is chosen once, by the subclass :func:`build` makes
@@ -818,38 +819,38 @@ class _Builder:
 
     # -- the hooks: what each layout writes its own way -------------------------------
 
+    @abstractmethod
     def time_constant_descriptions(self) -> dict[str, str]:
         """The descriptions of the time-constant columns (and any other per-layout block)."""
-        raise NotImplementedError
 
+    @abstractmethod
     def frame_lengths(self) -> None:
         """Eqs. 23–25: x7 from the propeller selection."""
-        raise NotImplementedError
 
+    @abstractmethod
     def time_constant_columns(self) -> tuple[list[Var], list[float]]:
         """Eqs. 32–39: the columns whose sum is x16, and every triple's τ [ms]."""
-        raise NotImplementedError
 
+    @abstractmethod
     def approximate_n_cubed(self, x5: Var, x6: Var, n2_max: float, design_n2: np.ndarray
                             ) -> Any:
         """Eq. 60's rows, x6 ≈ x5^1.5 on [0, n2_max] (``design_n2``: every design's n²)."""
-        raise NotImplementedError
 
+    @abstractmethod
     def arm_distance_squared(self, axis: str, k: int, eq: int, dk: Var, d2k: Var, dmax: float,
                              design_d: np.ndarray) -> Any:
         """Eqs. 42–45 for arm k: d2k ≈ dk² on [0, dmax] (``design_d``: each propeller's
         distance of that arm)."""
-        raise NotImplementedError
 
+    @abstractmethod
     def arm_on_axis(self, axis: str, k: int) -> None:
         """Arm k lies on the axis (its distance² is 0): what its approximation leaves."""
-        raise NotImplementedError
 
+    @abstractmethod
     def arm_inertias(self, axis: str, k: int, d2k: Var, hi_d2: float, eqs: tuple[int, ...]
                      ) -> tuple[list[Any], list[Any]]:
         """Eqs. 46–47 / 49–50 and 52–53 / 55–56 for arm k: the terms of the actuator and the
         frame inertia sums (columns or expressions, kg·cm²)."""
-        raise NotImplementedError
 
     def inertia_sum_notes(self, eqs: tuple[int, ...]) -> tuple[str, str]:
         """What the provenance of eqs. 48/51 and 54/57 adds (per layout)."""
@@ -859,9 +860,9 @@ class _Builder:
         """The equations the inertia sum row ``total`` writes (eq. 48: (48,))."""
         return (total,)
 
+    @abstractmethod
     def full_throttle_columns(self) -> list[TripleColumn] | None:
         """The per-triple time-constant columns the full-throttle limits go through."""
-        raise NotImplementedError
 
 
 class _ConsistentBuilder(_Builder):
