@@ -7,7 +7,7 @@ For each objective at one N_a and payload, in the compact layout with the defaul
 - ours: `multicopter.optimize.solve_design` (build, branch-and-bound, refinement, certificate),
   without the tie search, with `--time-limit` per solve;
 - HiGHS: `scipy.optimize.milp` on the same built model (`milp.oracle.solve`), same time limit;
-- enumeration: every design evaluated once (`multicopter.constraints.admissible_designs`, what
+- enumeration: every design evaluated once (`multicopter.limit_checks.admissible_designs`, what
   `--solver enumerate` does), then the best of each objective (`multicopter.design.best`).
 
 "= exact": the pick is enumeration's optimum or one of its ties.
@@ -27,9 +27,10 @@ from tabulate import tabulate
 from milp.oracle import solve as oracle_solve
 from multicopter.assumptions import load_assumptions
 from multicopter.catalog import load_catalog
-from multicopter.constraints import DesignLimits, admissible_designs
+from multicopter.constraints import DesignLimits
 from multicopter.design import best
 from multicopter.formulation import OBJECTIVES, Spec, build
+from multicopter.limit_checks import admissible_designs
 from multicopter.optimize import solve_design
 
 HEADERS = ["objective", "columns x rows", "build s", "our status", "our nodes", "our s",

@@ -7,7 +7,7 @@ of each. :func:`pareto_front` finds the non-dominated designs of two objectives 
 (eqs. 42–45, 60): their error, which reorders designs whose objectives are closer than it, and
 the ε of their rules 19a/19b, which makes a design whose n² lies within ε of a breakpoint
 infeasible in the MILP (about 0.5 % of the example catalog's designs). The designer limits are
-written exactly (:mod:`multicopter.constraints`).
+written exactly (:mod:`multicopter.limit_rows`).
 
 The ε-constraint method, for objectives f₁, f₂ (both minimised; "max flight time" is
 min x₂₁):
@@ -34,10 +34,10 @@ from typing import Any
 
 from .assumptions import Assumptions
 from .catalog import Catalog
-from .constraints import admissible_designs
 from .design import TIE_RELATIVE_TOLERANCE, DesignPoint, evaluate, objective
 from .errors import UserInputError
 from .formulation import OBJECTIVE_UNITS, OBJECTIVES, Formulation, Spec, build
+from .limit_checks import admissible_designs
 from .optimize import (
     BOUND_SAFETY,
     SOLVERS,
@@ -300,7 +300,7 @@ def exact_front(designs: Sequence[DesignPoint], objectives: tuple[str, str]
     Parameters
     ----------
     designs : sequence of DesignPoint
-        Admissible designs (e.g. :func:`multicopter.constraints.admissible_designs`).
+        Admissible designs (e.g. :func:`multicopter.limit_checks.admissible_designs`).
     objectives : (str, str)
         Two objectives of Table 1, both minimised (x₂₁ for flight time).
 

@@ -48,8 +48,8 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..relax import LPData
-from .lattice import Congruences, integer_rows, merge_congruences
-from .problem import Problem, find_one_hot_groups
+from .lattice import integer_rows, merge_congruences
+from .problem import Congruences, Problem, find_one_hot_groups
 from .propagate import Propagator
 
 #: One-hot groups of at most this many members are probed (one propagation per member).

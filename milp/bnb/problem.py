@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
@@ -13,8 +12,42 @@ from ..feasibility import INT_TOL, is_feasible
 from ..model import Model
 from ..relax import LPData
 
-if TYPE_CHECKING:
-    from .lattice import Congruences
+#: Rows whose scaled coefficients or sides reach this magnitude, and columns whose bounds
+#: do, are left alone by the integer-row reasoning (milp.bnb.lattice): beyond it a float no
+#: longer holds every integer.
+EXACT_INTEGER_LIMIT = 2.0**52
+
+
+@dataclass(frozen=True)
+class Congruences:
+    """Integer columns that every integer point holds to ``x_j ≡ r_j (mod m_j)``.
+
+    One entry per column (the congruences of several rows merged), ``m_j >= 2``.
+    """
+
+    cols: np.ndarray
+    moduli: np.ndarray
+    residues: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.cols.size)
+
+    def round_bounds(self, lower: np.ndarray, upper: np.ndarray) -> None:
+        """Move the columns' finite bounds inwards to their classes, in place."""
+        c = self.cols
+        lo, hi = lower[c], upper[c]
+        m, r = self.moduli, self.residues
+        ok_lo = np.abs(lo) < EXACT_INTEGER_LIMIT
+        ok_hi = np.abs(hi) < EXACT_INTEGER_LIMIT
+        lower[c] = np.where(ok_lo, lo + np.mod(r - np.where(ok_lo, lo, 0.0), m), lo)
+        upper[c] = np.where(ok_hi, hi - np.mod(np.where(ok_hi, hi, 0.0) - r, m), hi)
+
+    def remapped(self, new_index: np.ndarray) -> Congruences:
+        """The same congruences in another column numbering (−1: the column is gone)."""
+        j = new_index[self.cols]
+        keep = j >= 0
+        return Congruences(j[keep], self.moduli[keep], self.residues[keep])
+
 
 
 @dataclass(frozen=True)

@@ -183,9 +183,9 @@ def _best(results: list[DesignResult]) -> DesignResult | None:
 
 
 def _diagnosis(catalog: Catalog, assumptions: Assumptions, spec: Spec) -> str:
-    from ..constraints import hover_diagnosis
     from ..diagnose import diagnose
     from ..formulation import build
+    from ..limit_checks import hover_diagnosis
 
     hover = hover_diagnosis(catalog, assumptions, spec)
     if hover is not None:  # solve_design's own reason

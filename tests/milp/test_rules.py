@@ -411,6 +411,93 @@ def test_product_alls_write_what_one_call_per_item_writes():
         product_alls(m, good, labels=["a"], provenances=[""])
 
 
+def test_products_write_what_one_call_per_item_writes():
+    def items(model):
+        x = model.add_column("x", -1.0, 2.0)
+        zs = [model.add_column(f"z{i}", -10.0, 10.0) for i in range(3)]
+        ds = deltas_for(model, 3)
+        return [(zs[0], ds[0], 2.0 * x - 1.0), (zs[1], ds[1], 4.0), (zs[2], ds[2], -x)]
+
+    bounds = [None, None, (-3.0, 1.0)]
+    single, batch = Model(), Model()
+    one_by_one = [product(single, z, d, f, label=f"p{i}", provenance=f"eq. {i}", bounds=b,
+                          meta={"equations": (str(i),)})
+                  for i, ((z, d, f), b) in enumerate(zip(items(single), bounds, strict=True))]
+    together = rules.products(batch, items(batch), labels=["p0", "p1", "p2"],
+                              provenances=["eq. 0", "eq. 1", "eq. 2"], bounds=bounds,
+                              meta={"equations": ("0",)})
+    assert [(r.lower, r.upper, list(r.coefficients.items())) for r in batch.rows()] == \
+        [(r.lower, r.upper, list(r.coefficients.items())) for r in single.rows()]
+    assert [r.meta["equations"] for r in single.rows()][:4] == [("0",)] * 4
+    assert {r.meta["equations"] for r in batch.rows()} == {("0",)}
+    assert [(r.rule, r.rows, r.m, r.M, r.sources, r.meta) for r in together] == \
+        [(r.rule, r.rows, r.m, r.M, r.sources, r.meta) for r in one_by_one]
+    with pytest.raises(ModelError, match="one entry each"):
+        rules.products(Model(), [], labels=["a"], provenances=[""])
+
+
+def test_large_batches_write_what_one_call_per_item_writes():
+    """Beyond a few items a batch is written as arrays (Table.block), one call per item as lists
+    (Table.rows_for): the same rows to the last bit, for items of several shapes in a row."""
+    lows = np.random.default_rng(7).uniform(-2, 1, 4)
+
+    def columns(model):
+        xs = [model.add_column(f"x{i}", float(lo), float(lo) + 2.0) for i, lo in enumerate(lows)]
+        zs = [model.add_column(f"z{i}", -50.0, 50.0) for i in range(30)]
+        return xs, zs, deltas_for(model, 4)
+
+    def f(xs, i):
+        return (i % 3) * xs[i % 4] - 0.5 * xs[(i + 1) % 4] + 0.25 * i - 1.0
+
+    single, batch = Model(), Model()
+    for model, one in ((single, True), (batch, False)):
+        xs, zs, ds = columns(model)
+        prods = [(zs[i], ds[i % 4], f(xs, i)) for i in range(20)]
+        alls = [(zs[i], ds[: 1 + i % 3], f(xs, i)) for i in range(20)]
+        conds = [(xs[i % 4] + zs[i], f(xs, i), ds[i % 2: 2 + i % 2]) for i in range(20)]
+        labels = [f"{i}" for i in range(20)]
+        if one:
+            for i, (z, d, g) in enumerate(prods):
+                product(model, z, d, g, label=f"p{i}", provenance="p")
+            for i, (z, d, g) in enumerate(alls):
+                product_all(model, z, d, g, label=f"a{i}", provenance="a")
+            for i, (lhs, g, d) in enumerate(conds):
+                conditional_equality(model, lhs, g, d, label=f"c{i}", provenance="c")
+        else:
+            rules.products(model, prods, labels=[f"p{k}" for k in labels],
+                           provenances=["p"] * 20)
+            product_alls(model, alls, labels=[f"a{k}" for k in labels], provenances=["a"] * 20)
+            conditional_equalities(model, conds, labels=[f"c{k}" for k in labels],
+                                   provenances=["c"] * 20)
+    assert batch.num_rows == single.num_rows > 200
+    assert batch.rows() == single.rows()
+    for a, b in zip(batch.rows(), single.rows(), strict=True):  # signed zeros too
+        assert (math.copysign(1.0, a.upper), list(a.coefficients.items())) == \
+            (math.copysign(1.0, b.upper), list(b.coefficients.items()))
+
+
+def test_each_table_prints_the_rows_it_writes():
+    """A table's printed forms are its rows: rule 1 as the paper writes it, and the row an
+    application writes is the form with the numbers put in."""
+    assert rules.TABLES["rule 1"].forms() == [
+        "−M·δ + z ≤ 0", "m·δ − z ≤ 0", "−m·δ + z ≤ f(x) − m", "M·δ − z ≤ −f(x) + M"]
+    assert rules.TABLES["rule 4"].forms()[4] == "z + m̃·δᵢ ≤ 0 (one per δᵢ)"
+    assert rules.TABLES["rule 19a"].forms() == ["−f(x) + (ε − m)·δ ≤ −m"]
+    assert rules.TABLES["conditional equality"].forms() == [
+        "lhs − f(x) ≤ M⁺·(n − Σδᵢ)", "lhs − f(x) ≥ m⁻·(n − Σδᵢ)"]
+    assert set(rules.TABLES) == {"rule 1", "rule 4", "rule 19a", "rule 19b",
+                                 "conditional equality", "one-hot", "sum of regions", "tangent",
+                                 "forbidden combination"}
+    # every row a rule writes records a rule that has a table
+    model = Model()
+    x = model.add_column("x", 0.0, 2.0)
+    y = model.add_column("y", -INF, INF)
+    piecewise_linear(model, x, y, cube, 2.0, 3, name="g")
+    rules.tangent_envelope(model, x, model.add_column("w", -INF, INF), cube,
+                           lambda v: 3 * v * v, [1.0], name="t")
+    assert {r.meta["rule"] for r in model.rows()} <= set(rules.TABLES)
+
+
 # ----------------------------------------------------------------------------
 # m and M: interval arithmetic, caller bounds, errors, and the audit record
 # ----------------------------------------------------------------------------
@@ -617,10 +704,10 @@ def test_milp_picks_the_region_and_the_secant_value(g, g_inv, x_max, n):
 
 @pytest.mark.parametrize("eps", [0.01, 0.1])
 def test_piecewise_rows_are_those_of_product_and_the_exclusion_rules(eps):
-    """piecewise_linear writes its rule 1, 19a and 19b rows for every region at once (a
-    second spelling, for speed); they must be the rows product(), nonpositive_implies_off()
-    and nonnegative_implies_off() write for the same region on the same columns. (The
-    single rules want ε > 0; piecewise_linear's default ε = 0 only drops the ε terms.)"""
+    """piecewise_linear writes its rule 1, 19a and 19b rows for every region at once, through
+    the same tables as product(), nonpositive_implies_off() and nonnegative_implies_off(): with
+    the same m and M they must write the same rows, to the last bit. (The single rules want
+    ε > 0; piecewise_linear's default ε = 0 only drops the ε terms.)"""
     model = Model("pwl")
     x = model.add_column("x", 0.5, 2.0)  # x's lower bound off 0: rule 1's m is not 0
     y = model.add_column("y", -INF, INF)
@@ -629,30 +716,26 @@ def test_piecewise_rows_are_those_of_product_and_the_exclusion_rules(eps):
     for col in model.columns():
         twin.add_column(col.name, col.lower, col.upper, kind=col.kind)
 
-    def rows_of(m: Model, indices: list[int]) -> list[tuple[float, float, dict[int, float]]]:
-        return [(m.row(i).lower, m.row(i).upper, m.row(i).coefficients) for i in indices]
-
-    def assert_same(ours, theirs):
-        assert len(ours) == len(theirs)
-        for (lo, hi, coef), (lo2, hi2, coef2) in zip(ours, theirs, strict=True):
-            assert (lo, hi) == pytest.approx((lo2, hi2), rel=1e-12, abs=1e-12)
-            assert coef.keys() == coef2.keys()
-            for j in coef:
-                assert coef[j] == pytest.approx(coef2[j], rel=1e-12, abs=1e-12)
+    def rows_of(m: Model, indices: list[int]) -> list[tuple[float, float, list]]:
+        return [(m.row(i).lower, m.row(i).upper, list(m.row(i).coefficients.items()))
+                for i in indices]
 
     tx = twin.var("x")
     for i in range(4):
         d, z = twin.var(pw.deltas[i].name), twin.var(pw.zs[i].name)
         secant = float(pw.slopes[i]) * tx + float(pw.intercepts[i])
         single = product(twin, z, d, secant, label=f"p{i}")
-        assert_same(rows_of(model, pw.products[i].rows), rows_of(twin, single.rows))
-        assert (pw.products[i].m, pw.products[i].M) == pytest.approx((single.m, single.M))
+        assert rows_of(model, pw.products[i].rows) == rows_of(twin, single.rows)
+        assert (pw.products[i].m, pw.products[i].M) == (single.m, single.M)
+        # the approximation cleans the round-off out of its exclusions' m and M: the same
+        # constants go to the single rules
+        low_pw, high_pw = pw.lower_exclusions[i], pw.upper_exclusions[i]
         low = nonpositive_implies_off(twin, d, z - float(pw.breakpoints_y[i]), label=f"lo{i}",
-                                      eps=eps)
-        assert_same(rows_of(model, pw.lower_exclusions[i].rows), rows_of(twin, low.rows))
+                                      eps=eps, bounds=(low_pw.m, low_pw.M))
+        assert rows_of(model, low_pw.rows) == rows_of(twin, low.rows)
         high = nonnegative_implies_off(twin, d, z - float(pw.breakpoints_y[i + 1]),
-                                       label=f"hi{i}", eps=eps)
-        assert_same(rows_of(model, pw.upper_exclusions[i].rows), rows_of(twin, high.rows))
+                                       label=f"hi{i}", eps=eps, bounds=(high_pw.m, high_pw.M))
+        assert rows_of(model, high_pw.rows) == rows_of(twin, high.rows)
 
 
 def test_breakpoints_belong_to_both_neighbouring_regions_by_default():
