@@ -161,12 +161,25 @@ def run(args: argparse.Namespace) -> int:
             "solver": args.solver,
             "layout": layout,
             "catalog": catalog.source,
-            "designs": [r.to_json() for r in results],
-            "best": None if best is None else best.to_json(),
+            "designs": [_named(r.to_json(), catalog) for r in results],
+            "best": None if best is None else _named(best.to_json(), catalog),
         }, indent=2))
         return 0
     print(format_results(results, best))
+    if best is not None:
+        p, m, b = best.design
+        print(f"      {catalog.propeller(p).name}; {catalog.motor(m).name}; "
+              f"{catalog.battery(b).name}")
     return 0
+
+
+def _named(entry: dict, catalog: Catalog) -> dict:
+    """A design's JSON with the catalog's names of its components (``names``)."""
+    if entry.get("propeller") is not None:
+        entry["names"] = {"propeller": catalog.propeller(entry["propeller"]).name,
+                          "motor": catalog.motor(entry["motor"]).name,
+                          "battery": catalog.battery(entry["battery"]).name}
+    return entry
 
 
 def _progress_line(k: int, total: int, elapsed: float, res: DesignResult) -> None:

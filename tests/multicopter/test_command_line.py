@@ -61,3 +61,16 @@ def test_power_across_n_a_compares_total_power(capsys):
             d["actuators"] * d["certificate"]["exact_objective"], rel=1e-12)
         assert d["total_power_w"] == pytest.approx(d["actuators"] * d["milp"]["x17"], rel=1e-3)
     assert data["best"]["actuators"] == min(totals, key=totals.get)
+
+
+def test_optimize_names_the_components_of_each_design(capsys):
+    import json
+
+    assert main(["optimize", "--objective", "price", "--layout", "compact", "--no-ties",
+                 "--quiet", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    for d in [*data["designs"], data["best"]]:
+        assert set(d["names"]) == {"propeller", "motor", "battery"}
+    assert main(["optimize", "--objective", "price", "--layout", "compact", "--no-ties",
+                 "--quiet"]) == 0
+    assert data["best"]["names"]["motor"] in capsys.readouterr().out
