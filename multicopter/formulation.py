@@ -287,8 +287,11 @@ class Formulation:
         )
 
 
-def layout_for(spec: Spec, catalog: Catalog, assumptions: Assumptions) -> Layout:
-    """The layout a spec asks for (the paper layout needs the paper's 4 × 3 × 4 catalog)."""
+def layout_for(spec: Spec, catalog: Catalog, assumptions: Assumptions,
+               hover: HoverTable | None = None) -> Layout:
+    """The layout a spec asks for (the paper layout needs the paper's 4 × 3 × 4 catalog);
+    ``hover``, the designs' hover table if the caller has it (the consistent layout's region
+    counts come from its n²)."""
     sizes = (len(catalog.propellers), len(catalog.motors), len(catalog.batteries))
     if spec.layout == "paper":
         if sizes != (4, 3, 4):
@@ -302,7 +305,9 @@ def layout_for(spec: Spec, catalog: Catalog, assumptions: Assumptions) -> Layout
                                     assumptions.pwl_regions_arm_distance))
     # Exact at every design: each design's n² and each propeller's arm distance is a
     # breakpoint, so the regions are at least as many as the distinct values need.
-    n2 = hover_table(catalog, assumptions, spec.n_actuators, spec.payload_kg).n2_rps2
+    if hover is None:
+        hover = hover_table(catalog, assumptions, spec.n_actuators, spec.payload_kg)
+    n2 = hover.n2_rps2
     return consistent_layout(
         Sizes(
             *sizes,
@@ -329,9 +334,10 @@ def build(catalog: Catalog, assumptions: Assumptions, spec: Spec) -> Formulation
     -------
     Formulation
     """
-    layout = layout_for(spec, catalog, assumptions)
+    hover = hover_table(catalog, assumptions, spec.n_actuators, spec.payload_kg)
+    layout = layout_for(spec, catalog, assumptions, hover)
     with bulk_assembly():
-        return _BUILDERS[spec.layout](catalog, assumptions, spec, layout).build()
+        return _BUILDERS[spec.layout](catalog, assumptions, spec, layout, hover).build()
 
 
 TANGENT_POINTS_MAX = 16384
@@ -392,7 +398,8 @@ class _Builder(ABC):
     (:meth:`frame_lengths` … :meth:`full_throttle_columns`).
     """
 
-    def __init__(self, catalog: Catalog, assumptions: Assumptions, spec: Spec, layout: Layout):
+    def __init__(self, catalog: Catalog, assumptions: Assumptions, spec: Spec, layout: Layout,
+                 hover: HoverTable):
         self.catalog = catalog
         self.assumptions = assumptions
         self.spec = spec
@@ -411,8 +418,7 @@ class _Builder(ABC):
             time_constants_s(catalog, assumptions, spec.n_actuators, spec.payload_kg)
             * MS_PER_S).tolist()
         """τ of every (propeller, motor, battery), eqs. 32–39 [ms] (:func:`design.evaluate`'s)."""
-        self.hover: HoverTable = hover_table(catalog, assumptions, spec.n_actuators,
-                                             spec.payload_kg)
+        self.hover: HoverTable = hover
         self.pwl: dict[str, Any] = {}
         self.n_delta = self.layout.n_delta  # x_k is column n_delta + k − 1
         self._blocks: dict[str, list[Var]] = {}
