@@ -294,6 +294,37 @@ def _hover_motor(p: Any, m: Any, b: Any, na: int, payload_kg: float, a: Assumpti
     return n2, current, voltage, throttle
 
 
+def _price(p: Any, m: Any, b: Any, na: int) -> Any:
+    """Eq. 18: N_a (propeller + motor) + battery [USD], for records as :func:`_hover` takes."""
+    return na * (p.price_usd + m.price_usd) + b.price_usd
+
+
+def _battery(p: Any, b: Any, n2: Any, na: int, a: Assumptions) -> tuple[Any, ...]:
+    """Eqs. 61–74 at hover: power per propeller [W], the current equation's voltage [V], the
+    battery current [A], 1/flight time [1/h] and the capacity eq. 70 asks [Ah]."""
+    power = physics.power_w(p.cp, a.air_density_kg_m3, np.sqrt(n2), p.diameter_m)  # eqs. 61-63
+    voltage = a.current_voltage_factor * b.voltage_v
+    current = physics.battery_current_a(na, power, voltage)  # eqs. 67-69
+    inverse_flight_time = current / b.capacity_ah  # eqs. 72-74 [1/h]
+    required_ah = a.required_flight_time_min / 60.0 * current  # eq. 70
+    return power, voltage, current, inverse_flight_time, required_ah
+
+
+def _constraints(b: Any, required_ah: Any, tau_s: Any, a: Assumptions) -> tuple[Any, Any]:
+    """The paper's two constraints: eqs. 70–71 (the capacity covers T_F) and eq. 41 (τ ≤
+    τ_max)."""
+    return b.capacity_ah >= required_ah, tau_s <= a.max_time_constant_s
+
+
+def _axis_inertias(actuator_mass_kg: float, arm_m: float, roll_d: np.ndarray,
+                   pitch_d: np.ndarray, m_f: float) -> tuple[float, float, float, float]:
+    """Eqs. 46–57: the actuators' and the frame's roll and pitch inertias [kg·m²]."""
+    return (physics.actuator_axis_inertia_kg_m2(actuator_mass_kg, roll_d),  # eqs. 46-48
+            physics.actuator_axis_inertia_kg_m2(actuator_mass_kg, pitch_d),  # eqs. 49-51
+            physics.frame_axis_inertia_kg_m2(m_f, arm_m, roll_d),  # eqs. 52-54
+            physics.frame_axis_inertia_kg_m2(m_f, arm_m, pitch_d))  # eqs. 55-57
+
+
 class _Stacked:
     """One attribute array per field of a list of components, shaped to broadcast."""
 
@@ -374,6 +405,82 @@ def hover_table(
     return HoverTable(*(np.broadcast_to(v, shape).copy() for v in values))
 
 
+@dataclass(frozen=True)
+class DesignTable:
+    """What :func:`evaluate` gives each design, for every design of a catalog at once: arrays
+    indexed [p, m, b] (0-based) of the fields of :class:`DesignPoint` named alike.
+
+    Attributes
+    ----------
+    inverse_flight_time_per_h, time_constant_s, power_per_propeller_w, price_usd,
+    roll_inertia_kg_m2, pitch_inertia_kg_m2 : numpy.ndarray
+        The six objectives of Table 1, in SI units (the :attr:`Objective.attribute` names).
+    hover_throttle : numpy.ndarray
+        Hover voltage over the pack's [1].
+    feasible : numpy.ndarray of bool
+        :attr:`DesignPoint.feasible`: eqs. 41 and 70–71 hold.
+    """
+
+    inverse_flight_time_per_h: np.ndarray
+    time_constant_s: np.ndarray
+    power_per_propeller_w: np.ndarray
+    price_usd: np.ndarray
+    roll_inertia_kg_m2: np.ndarray
+    pitch_inertia_kg_m2: np.ndarray
+    hover_throttle: np.ndarray
+    feasible: np.ndarray
+
+    def objective(self, name: str) -> np.ndarray:
+        """The minimised value of objective ``name`` for every design (SI units)."""
+        return getattr(self, objective(name).attribute)
+
+
+def design_table(
+    catalog: Catalog,
+    assumptions: Assumptions,
+    n_actuators: int,
+    payload_kg: float,
+    *,
+    options: ModelOptions = PAPER_READING,
+) -> DesignTable:
+    """:func:`evaluate` for every (propeller, motor, battery) of ``catalog``, as arrays.
+
+    The same equations (the helpers :func:`evaluate` calls), on arrays that broadcast over
+    the three component axes: a catalog of a million designs is evaluated in about the time
+    a few thousand calls of :func:`evaluate` take.
+    """
+    _check_inputs(n_actuators, payload_kg)
+    a, na = assumptions, n_actuators
+    shape = (len(catalog.propellers), len(catalog.motors), len(catalog.batteries))
+    p = _Stacked(catalog.propellers, 0)
+    m = _Stacked(catalog.motors, 1)
+    b = _Stacked(catalog.batteries, 2)
+    _, arm, _, _, _, thrust = _hover(p, m, b, na, payload_kg, a, options)
+    n2, _, _, throttle = _hover_motor(p, m, b, na, payload_kg, a, options)
+    power, _, _, inverse_flight_time, required_ah = _battery(p, b, n2, na, a)
+    tau = _time_constant(p, m, b, na, payload_kg, a, options, thrust)[-1]
+    inertias = np.zeros((4, shape[0], shape[1]))
+    arms = np.broadcast_to(arm, (shape[0], 1, 1))[:, 0, 0]
+    for i, (prop, arm_m) in enumerate(zip(catalog.propellers, arms, strict=True)):
+        roll_d, pitch_d = physics.arm_distances(float(arm_m), na, a.arm_angle_offset)
+        for j, motor in enumerate(catalog.motors):
+            inertias[:, i, j] = _axis_inertias(prop.mass_kg + motor.mass_kg, float(arm_m),
+                                               roll_d, pitch_d, a.frame_mass_per_length_kg_m)
+    act_roll, act_pitch, frame_roll, frame_pitch = (v[:, :, None] for v in inertias)
+    meets_flight_time, meets_time_constant = _constraints(b, required_ah, tau, a)
+    feasible = meets_flight_time & meets_time_constant
+
+    def full(v: Any) -> np.ndarray:
+        return np.broadcast_to(v, shape).copy()
+
+    return DesignTable(
+        inverse_flight_time_per_h=full(inverse_flight_time), time_constant_s=full(tau),
+        power_per_propeller_w=full(power), price_usd=full(_price(p, m, b, na)),
+        roll_inertia_kg_m2=full(act_roll + frame_roll),
+        pitch_inertia_kg_m2=full(act_pitch + frame_pitch),
+        hover_throttle=full(throttle), feasible=full(feasible))
+
+
 def evaluate(
     catalog: Catalog,
     assumptions: Assumptions,
@@ -416,32 +523,26 @@ def evaluate(
     m = catalog.motor(motor) if isinstance(motor, int) else motor
     b = catalog.battery(battery) if isinstance(battery, int) else battery
     a = assumptions
-    na, rho, m_f = n_actuators, a.air_density_kg_m3, a.frame_mass_per_length_kg_m
+    na, m_f = n_actuators, a.frame_mass_per_length_kg_m
 
     actuator_mass, arm, frame_mass, total_mass, lift, thrust = (
         float(v) for v in _hover(p, m, b, na, payload_kg, a, options))
-    price = na * (p.price_usd + m.price_usd) + b.price_usd  # eq. 18
+    price = _price(p, m, b, na)
     price_paper = na * m.price_usd + b.price_usd
 
     n2, motor_current, hover_voltage, hover_throttle = (
         float(v) for v in _hover_motor(p, m, b, na, payload_kg, a, options))  # eqs. 20-22, 3-6
     n3 = n2**1.5  # eq. 60
-    n = math.sqrt(n2)
-    power = float(physics.power_w(p.cp, rho, n, p.diameter_m))  # eqs. 61-63
-    voltage = a.current_voltage_factor * b.voltage_v
-    current = float(physics.battery_current_a(na, power, voltage))  # eqs. 67-69
-    inverse_flight_time = current / b.capacity_ah  # eqs. 72-74 [1/h]
-    required_ah = a.required_flight_time_min / 60.0 * current  # eq. 70
+    power, voltage, current, inverse_flight_time, required_ah = (
+        float(v) for v in _battery(p, b, n2, na, a))
 
     thrust_tau, n_tau, d_omega, inertia, tau = (
         float(v) for v in _time_constant(p, m, b, na, payload_kg, a, options, thrust))
+    meets_flight_time, meets_time_constant = _constraints(b, required_ah, tau, a)
 
     roll_d, pitch_d = physics.arm_distances(arm, na, a.arm_angle_offset)  # eqs. 42-45
-    act_mass = p.mass_kg + m.mass_kg
-    act_roll = physics.actuator_axis_inertia_kg_m2(act_mass, roll_d)  # eqs. 46-48
-    act_pitch = physics.actuator_axis_inertia_kg_m2(act_mass, pitch_d)  # eqs. 49-51
-    frame_roll = physics.frame_axis_inertia_kg_m2(m_f, arm, roll_d)  # eqs. 52-54
-    frame_pitch = physics.frame_axis_inertia_kg_m2(m_f, arm, pitch_d)  # eqs. 55-57
+    act_roll, act_pitch, frame_roll, frame_pitch = _axis_inertias(
+        p.mass_kg + m.mass_kg, arm, roll_d, pitch_d, m_f)
 
     return DesignPoint(
         propeller=p.number,
@@ -482,8 +583,8 @@ def evaluate(
         motor_current_a=motor_current,
         hover_voltage_v=hover_voltage,
         hover_throttle=hover_throttle,
-        meets_flight_time=b.capacity_ah >= required_ah,
-        meets_time_constant=tau <= a.max_time_constant_s,
+        meets_flight_time=bool(meets_flight_time),
+        meets_time_constant=bool(meets_time_constant),
         within_motor_current=motor_current <= m.max_current_a,
         within_motor_power=power <= m.max_power_w,
         within_battery_current=current <= b.max_current_a,

@@ -334,6 +334,10 @@ def build(catalog: Catalog, assumptions: Assumptions, spec: Spec) -> Formulation
     -------
     Formulation
     """
+    if spec.layout not in _BUILDERS:
+        raise UserInputError(f"--layout {spec.layout}: has no rows of eqs. 12–74 to build; "
+                             f"it is solved by optimize, sweep and pareto (choose one of "
+                             f"{', '.join(_BUILDERS)} here)")
     hover = hover_table(catalog, assumptions, spec.n_actuators, spec.payload_kg)
     layout = layout_for(spec, catalog, assumptions, hover)
     with bulk_assembly():

@@ -51,8 +51,16 @@ LAYOUTS: dict[str, str] = {
     "consistent": "every block sized by its equations",
     "compact": "our reformulation, same optimum: time constants per (propeller, motor) pair "
                "and inertias per component and arm, so the model grows with P·M, not P·M·B",
+    "designs": "one boolean per admissible design with its exact objective (the physics "
+               "computed outside the matrix, multicopter/designs_layout.py): for large "
+               "catalogs; optimize, sweep and pareto only, hover limit only",
 }
-"""The layouts :func:`multicopter.formulation.layout_for` builds, with a line of help each."""
+"""The layouts, with a line of help each: :data:`MATRIX_LAYOUTS` are the ones
+:func:`multicopter.formulation.build` assembles (eqs. 12–74 as rows); ``designs`` is solved by
+:mod:`multicopter.designs_layout`."""
+
+MATRIX_LAYOUTS = ("paper", "consistent", "compact")
+"""The layouts written as the paper's rows (export, explain, audit, approximation take these)."""
 
 PAPER_COUNTS = {4: 1795, 6: 2444, 8: 3091}
 """Total column counts stated in the paper's text (section 3)."""

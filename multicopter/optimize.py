@@ -269,6 +269,10 @@ def solve_design(
         raise UserInputError(f"--solver {solver!r}: choose one of {', '.join(SOLVERS)}")
     if solver == "enumerate":
         return _enumerate(catalog, assumptions, spec)
+    if spec.layout == "designs":  # the physics outside the matrix: multicopter.designs_layout
+        from .designs_layout import solve_designs
+
+        return solve_designs(catalog, assumptions, spec, solver, find_ties=find_ties, **options)
     start = time.perf_counter()
     form = build(catalog, assumptions, spec)
     if solver == "bnb" and find_ties:
@@ -297,7 +301,7 @@ def solve_design(
                             nodes=sum(r.nodes for r in results),
                             seconds=time.perf_counter() - start, results=results,
                             refinements=refinements,
-                            message=_infeasible_reason(catalog, assumptions, spec, res.status))
+                            message=infeasible_reason(catalog, assumptions, spec, res.status))
     # A time or node limit with an incumbent: the incumbent is reported with its certificate
     # (the tree's bound says how far from the exact optimum it can be); no tie search.
     found = form.design_of(res.x)
@@ -336,8 +340,8 @@ def solve_design(
     )
 
 
-def _infeasible_reason(catalog: Catalog, assumptions: Assumptions, spec: Spec,
-                       status: str) -> str:
+def infeasible_reason(catalog: Catalog, assumptions: Assumptions, spec: Spec,
+                      status: str) -> str:
     """One line when no design can hover (the commonest reason a design problem has none)."""
     if status != "infeasible":
         return ""
@@ -430,7 +434,7 @@ def _enumerate(catalog: Catalog, assumptions: Assumptions, spec: Spec) -> Design
     if optimum is None:
         return DesignResult(spec, "enumerate", "infeasible", None, math.nan, None,
                             seconds=seconds,
-                            message=_infeasible_reason(catalog, assumptions, spec, "infeasible"))
+                            message=infeasible_reason(catalog, assumptions, spec, "infeasible"))
     value = objective(spec.objective).value(optimum) * OBJECTIVE_UNITS[spec.objective][0]
     # Enumeration order is (propeller, motor, battery): the optimum is the smallest of its ties.
     return DesignResult(

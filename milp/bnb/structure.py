@@ -80,6 +80,10 @@ CHUNK_WORK = 1_000_000
 #: the matrix's nonzeros (dense rows shared by many members, as in MIPLIB mod010; the
 #: paper's models read about their nonzeros once).
 WORK_PER_NONZERO_MAX = 50
+#: ... and when its probes would carry more than this many box entries (probes × columns):
+#: each probe holds a copy of the whole box, so one one-hot row over n columns would cost
+#: n² however sparse the rows (a model with one boolean per catalog design).
+PROBE_BOX_ENTRIES_MAX = 50_000_000
 #: A continuous column's implied bound is kept if it cuts at least this share of the
 #: column's root width (smaller moves rarely separate a node's box from it).
 KEEP_SHARE = 1e-3
@@ -306,7 +310,8 @@ def implications(
         return none, np.zeros(0, dtype=np.int64), 0
     skip_of = np.where(group_size > PRIORITY_GROUP_MAX, group_row, -1)
     work = _first_round_work(rows, members, skip_of[members])
-    if work.sum() > WORK_PER_NONZERO_MAX * max(1, rows.csr.nnz):
+    if (work.sum() > WORK_PER_NONZERO_MAX * max(1, rows.csr.nnz)
+            or members.size * n > PROBE_BOX_ENTRIES_MAX):
         return none, np.zeros(0, dtype=np.int64), 0
     width = upper - lower
     threshold = np.where(rows.is_int, 0.5,

@@ -19,6 +19,7 @@ from tabulate import tabulate
 from ..assumptions import Assumptions, load_assumptions
 from ..catalog import Catalog, load_catalog
 from ..constraints import DesignLimits, add_limit_arguments, limits_from_args
+from ..designs_layout import SUPPORTED_LIMITS
 from ..errors import UserInputError
 from ..formulation import OBJECTIVE_UNITS, OBJECTIVES, TEST_CASES, Spec
 from ..layout import LAYOUTS
@@ -42,6 +43,12 @@ CATALOG_HELP = ("a catalog: a folder with propellers.csv, motors.csv, batteries.
                 "'market' (reference/catalogs/market); default the paper's Tables 5-7")
 
 
+DESIGNS_LAYOUT_FROM = 20_000
+"""A command that solves defaults to the designs layout from this many designs per N_a on
+(when no limit but the hover limit is set): the layouts of eqs. 12–74 do not prove an optimum
+within a minute there (``benchmarks/README.md``)."""
+
+
 def add_design_arguments(parser: argparse.ArgumentParser, *, several_actuators: bool) -> None:
     """The flags that say what to design (shared with `export`, `sweep`, `pareto`)."""
     if several_actuators:
@@ -51,7 +58,9 @@ def add_design_arguments(parser: argparse.ArgumentParser, *, several_actuators: 
     parser.add_argument("--catalog", metavar="DIR", help=CATALOG_HELP)
     parser.add_argument("--layout", choices=list(LAYOUTS), default=None,
                         help="; ".join(f"{k}: {v}" for k, v in LAYOUTS.items())
-                        + ". Default: paper for the paper's catalog, consistent otherwise")
+                        + ". Default: paper for the paper's catalog; for optimize, sweep and "
+                        f"pareto on a catalog of {DESIGNS_LAYOUT_FROM:,} designs or more (and "
+                        "no limit but the hover limit), designs; consistent otherwise")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -114,15 +123,32 @@ def check_design_arguments(args: argparse.Namespace) -> DesignLimits | None:
     return limits_from_args(args)
 
 
-def load_inputs(args: argparse.Namespace) -> tuple[Catalog, Assumptions, str]:
+def default_layout(args: argparse.Namespace, sizes: tuple[int, int, int], *,
+                   solving: bool) -> str:
+    """The layout when ``--layout`` is not given: the paper's for its own catalog; for a
+    command that solves a catalog of :data:`DESIGNS_LAYOUT_FROM` designs or more, designs;
+    consistent otherwise."""
+    if args.catalog is None and sizes == PAPER_CATALOG_SIZES:
+        return "paper"
+    limits = limits_from_args(args)
+    only_hover = limits is None or set(limits.active) <= set(SUPPORTED_LIMITS)
+    if solving and only_hover and sizes[0] * sizes[1] * sizes[2] >= DESIGNS_LAYOUT_FROM:
+        return "designs"
+    return "consistent"
+
+
+def load_inputs(args: argparse.Namespace, *, solving: bool = False
+                ) -> tuple[Catalog, Assumptions, str]:
     """The catalog, the assumptions and the layout the arguments ask for; the N_a checked
-    against the layout and the catalog's size against what a model is built for."""
+    against the layout and the catalog's size against what a model is built for.
+    ``solving``: the command solves (optimize, sweep, pareto), so the designs layout may be
+    the default."""
     catalog = load_catalog(args.catalog)
     sizes = (len(catalog.propellers), len(catalog.motors), len(catalog.batteries))
     check_design_count(*sizes, catalog.source)
     layout = args.layout
     if layout is None:
-        layout = "paper" if args.catalog is None and sizes == PAPER_CATALOG_SIZES else "consistent"
+        layout = default_layout(args, sizes, solving=solving)
     check_layout_fits(layout, sizes)
     actuators = args.actuators if isinstance(args.actuators, list) else [args.actuators]
     for n in actuators:
@@ -145,7 +171,7 @@ def run(args: argparse.Namespace) -> int:
     if args.quiet and args.solver == "bnb":
         options["progress_interval"] = None
     parallel = parallel_options(args)
-    catalog, assumptions, layout = load_inputs(args)
+    catalog, assumptions, layout = load_inputs(args, solving=True)
     specs = [make_spec(args, na, layout) for na in args.actuators]
     results: list[DesignResult] = solve_many(
         catalog, assumptions, specs, args.solver, find_ties=not args.no_ties,

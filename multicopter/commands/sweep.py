@@ -79,7 +79,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def load(args: argparse.Namespace) -> tuple[Catalog, Assumptions, str, list[int]]:
     """Catalog (numbering checked), assumptions, layout and the checked N_a values."""
-    catalog, assumptions, layout = load_inputs(args)
+    catalog, assumptions, layout = load_inputs(args, solving=True)
     return catalog, assumptions, layout, list(args.actuators)
 
 

@@ -1,0 +1,189 @@
+"""The ``designs`` layout: one boolean per admissible design, for catalogs of any size.
+
+The paper's formulation (and our ``consistent`` and ``compact`` layouts) computes a design's
+figures *inside* the MILP, from the selected components, through big-M products and
+approximations of n³ and the arm distances². That is what makes it worth reading and
+auditing, and what makes it slow when the catalog is large: the market catalog
+(97 × 140 × 55 = 746,900 designs) gives a compact model of 15,542 columns and 136,740 rows that
+no solver here proves within a minute (``benchmarks/README.md``).
+
+This layout moves the physics out of the matrix. Every design's exact figures are computed
+first, on arrays (:func:`multicopter.design.design_table`, the same equations as
+:func:`multicopter.design.evaluate`); a design that breaks eq. 41, eqs. 70–71 or the hover
+limit gets no column. The MILP then chooses one design:
+
+==========================  ==========================================================
+``p{i}m{j}b{k}``            binary: design (propeller i, motor j, battery k) is chosen;
+                            its objective coefficient is the design's exact objective
+``propeller{i}`` …          binary: the paper's selection booleans δ (Table 2)
+``one_design``              Σ over designs = 1
+``select_propeller[i]`` …   δ_i − Σ over the designs with propeller i = 0 (so for motors,
+                            batteries)
+==========================  ==========================================================
+
+Its LP relaxation is integral: the one-hot row with a linear objective has a single design
+as an optimal vertex, and the selection rows only copy it. So the branch-and-bound proves the
+optimum at its root, and since the coefficients are exact, the optimum is the exact one (the
+certificate is the MILP's bound). Exact ties are read off the coefficients. The cost is one LP
+with as many columns as admissible designs.
+
+What it gives up: nothing of the paper's structure is left to audit (no eq. 12–74 rows), and
+of the designer limits it takes the hover limit only (``--max-hover-throttle``,
+``--allow-unflyable``); the others need a layout that writes them as rows.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from milp import LinExpr, Model, SolveResult
+
+from .assumptions import Assumptions
+from .catalog import Catalog
+from .design import TIE_RELATIVE_TOLERANCE, design_table, evaluate, objective
+from .errors import UserInputError
+from .formulation import OBJECTIVE_UNITS, Spec
+
+SUPPORTED_LIMITS = ("limit_max_hover_throttle",)
+"""The designer limits (row labels of :data:`multicopter.constraints.LIMIT_LABELS`) this
+layout applies, as which designs get a column."""
+
+
+@dataclass
+class DesignsModel:
+    """The designs layout's MILP and what its columns stand for.
+
+    Attributes
+    ----------
+    model : Model
+        The MILP (columns: the admissible designs, then the selection booleans).
+    designs : numpy.ndarray
+        (k, 3) int: the (propeller, motor, battery) numbers, 1-based, of design column c.
+    values : numpy.ndarray
+        The exact objective of each design column, in the objective's model units
+        (:data:`multicopter.formulation.OBJECTIVE_UNITS`).
+    """
+
+    model: Model
+    designs: np.ndarray
+    values: np.ndarray
+
+    def design_of(self, x: np.ndarray) -> tuple[int, int, int]:
+        """The design a solution chooses."""
+        k = int(np.argmax(np.asarray(x)[: len(self.designs)]))
+        if not math.isclose(float(x[k]), 1.0, abs_tol=1e-6):
+            raise ValueError("the solution chooses no single design")
+        return tuple(int(v) for v in self.designs[k])  # type: ignore[return-value]
+
+    def ties_of(self, column: int) -> list[tuple[int, int, int]]:
+        """Every design whose exact objective ties with design column ``column``'s."""
+        v = self.values[column]
+        close = np.abs(self.values - v) <= TIE_RELATIVE_TOLERANCE * abs(v)
+        return [tuple(int(t) for t in row) for row in self.designs[close]]  # type: ignore[misc]
+
+
+def check_limits(spec: Spec) -> None:
+    """Refuse the designer limits this layout does not apply (it would drop them silently)."""
+    if spec.limits is None:
+        return
+    other = [label for label in spec.limits.active if label not in SUPPORTED_LIMITS]
+    if other:
+        flags = ", ".join("--" + label.removeprefix("limit_").replace("_", "-")
+                          for label in other)
+        raise UserInputError(
+            f"--layout designs applies only the hover limit (--max-hover-throttle, "
+            f"--allow-unflyable); for {flags} use --layout compact or consistent")
+
+
+def build_designs_model(catalog: Catalog, assumptions: Assumptions, spec: Spec) -> DesignsModel:
+    """The designs layout's MILP for one spec (see the module docstring)."""
+    check_limits(spec)
+    table = design_table(catalog, assumptions, spec.n_actuators, spec.payload_kg)
+    admissible = table.feasible.copy()
+    throttle = spec.limits.max_hover_throttle if spec.limits else None
+    if throttle is not None:
+        admissible &= table.hover_throttle <= throttle
+    flat = np.flatnonzero(admissible.ravel())
+    p, m, b = np.unravel_index(flat, admissible.shape)
+    designs = np.stack([p + 1, m + 1, b + 1], axis=1)
+    values = table.objective(spec.objective).ravel()[flat] * OBJECTIVE_UNITS[spec.objective][0]
+
+    model = Model(f"designs N_a={spec.n_actuators} {spec.objective}")
+    k = len(flat)
+    names = [f"p{i}m{j}b{n}" for i, j, n in designs.tolist()]
+    model.add_columns(names, np.zeros(k), np.ones(k), "binary", group="designs")
+    parts = (("propeller", catalog.propellers, p), ("motor", catalog.motors, m),
+             ("battery", catalog.batteries, b))
+    cols: list[list[int]] = [list(range(k))]
+    vals: list[list[float]] = [[1.0] * k]
+    labels, provenances = ["one_design"], ["one admissible design is chosen"]
+    for what, components, index in parts:
+        count = len(components)
+        select = model.add_columns(
+            [f"{what}{c + 1}" for c in range(count)], np.zeros(count), np.ones(count),
+            "binary", descriptions=[f"{what} {c.number} ({c.name})" for c in components],
+            group=what)
+        order = np.argsort(index, kind="stable")
+        starts = np.searchsorted(index[order], np.arange(count + 1))
+        for c, var in enumerate(select):
+            members = order[starts[c]:starts[c + 1]].tolist()
+            cols.append([var.index, *members])
+            vals.append([1.0] + [-1.0] * len(members))
+            labels.append(f"select_{what}[{c + 1}]")
+            provenances.append(f"{what} {c + 1} is selected iff a design with it is chosen")
+    rows = len(labels)
+    model.add_rows(cols, vals, [1.0] + [0.0] * (rows - 1), [1.0] + [0.0] * (rows - 1),
+                   labels=labels, provenances=provenances, metas=[None] * rows)
+    model.set_objective(LinExpr(dict(zip(range(k), values.tolist(), strict=True))))
+    return DesignsModel(model, designs, values)
+
+
+def solve_designs(catalog: Catalog, assumptions: Assumptions, spec: Spec, solver: str,
+                  *, find_ties: bool, **options: Any) -> Any:
+    """:func:`multicopter.optimize.solve_design` for the designs layout."""
+    from .optimize import (
+        BOUND_SAFETY,
+        Certificate,
+        DesignResult,
+        infeasible_reason,
+        reported_among_ties,
+    )
+
+    start = time.perf_counter()
+    built = build_designs_model(catalog, assumptions, spec)
+    if len(built.designs) == 0:
+        res = SolveResult("infeasible", message="no design meets the constraints")
+        return DesignResult(spec, solver, "infeasible", None, math.nan, None,
+                            seconds=time.perf_counter() - start, results=[res],
+                            message=infeasible_reason(catalog, assumptions, spec, "infeasible"))
+    if solver == "bnb":
+        from milp.bnb import solve
+
+        res = solve(built.model, **options)
+    else:
+        from milp.oracle import solve as oracle_solve
+
+        res = oracle_solve(built.model, time_limit=options.get("time_limit"))
+    if res.x is None:
+        return DesignResult(spec, solver, res.status, None, res.objective, None,
+                            nodes=res.nodes, seconds=time.perf_counter() - start, results=[res])
+    chosen = built.design_of(res.x)
+    column = int(np.argmax(res.x[: len(built.designs)]))
+    tied = built.ties_of(column) if find_ties and res.status == "optimal" else [chosen]
+    design = reported_among_ties(tied)
+    point = evaluate(catalog, assumptions, *design, spec.n_actuators, spec.payload_kg)
+    exact = objective(spec.objective).value(point) * OBJECTIVE_UNITS[spec.objective][0]
+    bound = res.bound if math.isfinite(res.bound) else -math.inf
+    if math.isfinite(bound):
+        bound -= BOUND_SAFETY * max(1.0, abs(bound))
+    certificate = Certificate.of(exact, bound, "the MILP's bound; the designs layout holds "
+                                 "every design's exact objective")
+    return DesignResult(spec, solver, res.status, design, res.objective, point,
+                        sorted(d for d in tied if d != design), nodes=res.nodes,
+                        seconds=time.perf_counter() - start, results=[res],
+                        certificate=certificate)

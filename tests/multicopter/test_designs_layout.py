@@ -1,0 +1,112 @@
+"""The designs layout (one boolean per admissible design) and the design table behind it."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import numpy as np
+import pytest
+from wide_catalogs import wide_catalog
+
+from multicopter.assumptions import paper_assumptions
+from multicopter.catalog import paper_catalog
+from multicopter.commands.optimize import DESIGNS_LAYOUT_FROM, default_layout
+from multicopter.constraints import DesignLimits
+from multicopter.design import OBJECTIVES, design_table, evaluate
+from multicopter.designs_layout import build_designs_model
+from multicopter.errors import UserInputError
+from multicopter.formulation import Spec, build
+from multicopter.optimize import solve_design
+
+ASSUMPTIONS = paper_assumptions()
+HOVER = DesignLimits(max_hover_throttle=1.0)
+
+
+@pytest.mark.parametrize("seed, sizes, na, payload", [
+    (3, (5, 4, 3), 4, 0.0), (8, (3, 5, 4), 6, 2.5), (13, (4, 3, 5), 8, 6.0)])
+def test_design_table_is_evaluate_on_arrays(seed, sizes, na, payload) -> None:
+    catalog = wide_catalog(seed, *sizes)
+    table = design_table(catalog, ASSUMPTIONS, na, payload)
+    for i, p in enumerate(catalog.propellers):
+        for j, m in enumerate(catalog.motors):
+            for k, b in enumerate(catalog.batteries):
+                point = evaluate(catalog, ASSUMPTIONS, p, m, b, na, payload)
+                for name, o in OBJECTIVES.items():
+                    assert table.objective(name)[i, j, k] == pytest.approx(
+                        getattr(point, o.attribute), rel=1e-12), (name, i, j, k)
+                assert table.feasible[i, j, k] == point.feasible
+                assert table.hover_throttle[i, j, k] == pytest.approx(point.hover_throttle,
+                                                                      rel=1e-12)
+
+
+CASES = [(paper_catalog(), 4, 0.0), (paper_catalog(), 8, 1.5),
+         (wide_catalog(5, 5, 4, 4), 4, 1.0), (wide_catalog(17, 4, 5, 3), 6, 3.0)]
+
+
+@pytest.mark.parametrize("catalog, na, payload", CASES)
+@pytest.mark.parametrize("limits", [None, HOVER])
+def test_pick_and_ties_are_enumerations(catalog, na, payload, limits) -> None:
+    for name in OBJECTIVES:
+        ours = solve_design(catalog, ASSUMPTIONS, Spec(na, payload, name, "designs", limits),
+                            "bnb")
+        exact = solve_design(catalog, ASSUMPTIONS, Spec(na, payload, name, "consistent",
+                                                        limits), "enumerate")
+        assert ours.status == exact.status, name
+        if exact.design is None:
+            continue
+        assert ours.design == exact.design, name
+        assert sorted(ours.ties) == sorted(exact.ties), name
+        assert ours.certificate.certified, name
+        assert ours.certificate.exact_objective == pytest.approx(exact.objective, rel=1e-12)
+        if limits is not None:
+            assert ours.point.flyable
+
+
+def test_the_model_has_one_column_per_admissible_design() -> None:
+    catalog = wide_catalog(5, 5, 4, 4)
+    spec = Spec(4, 1.0, "price", "designs", HOVER)
+    built = build_designs_model(catalog, ASSUMPTIONS, spec)
+    table = design_table(catalog, ASSUMPTIONS, 4, 1.0)
+    admissible = table.feasible & (table.hover_throttle <= 1.0)
+    assert len(built.designs) == int(admissible.sum())
+    P, M, B = admissible.shape
+    assert built.model.num_columns == len(built.designs) + P + M + B
+    assert built.model.num_rows == 1 + P + M + B
+    for (p, m, b), value in zip(built.designs, built.values, strict=True):
+        assert admissible[p - 1, m - 1, b - 1]
+        assert value == pytest.approx(table.price_usd[p - 1, m - 1, b - 1])
+
+
+def test_no_admissible_design_is_infeasible_with_the_reason() -> None:
+    heavy = Spec(4, 400.0, "flight-time", "designs", HOVER)
+    result = solve_design(paper_catalog(), ASSUMPTIONS, heavy, "bnb")
+    assert result.status == "infeasible" and result.design is None
+    assert "hover" in result.message
+
+
+def test_other_limits_are_refused_not_dropped() -> None:
+    spec = Spec(4, 0.0, "price", "designs", DesignLimits(min_flight_time_min=10.0))
+    with pytest.raises(UserInputError, match="--min-flight-time"):
+        solve_design(paper_catalog(), ASSUMPTIONS, spec, "bnb")
+
+
+def test_build_refuses_the_layout_without_rows() -> None:
+    with pytest.raises(UserInputError, match="--layout designs"):
+        build(paper_catalog(), ASSUMPTIONS, Spec(4, 0.0, "price", "designs"))
+
+
+def _args(**flags) -> argparse.Namespace:
+    return argparse.Namespace(catalog="somewhere", **flags)
+
+
+def test_default_layout_by_size_and_command() -> None:
+    side = math.ceil(DESIGNS_LAYOUT_FROM ** (1 / 3))
+    big, small = (side, side, side), (4, 3, 5)
+    assert default_layout(_args(), big, solving=True) == "designs"
+    assert default_layout(_args(), big, solving=False) == "consistent"
+    assert default_layout(_args(), small, solving=True) == "consistent"
+    assert default_layout(_args(max_hover_throttle=0.8), big, solving=True) == "designs"
+    assert default_layout(_args(min_flight_time=12.0), big, solving=True) == "consistent"
+    assert default_layout(argparse.Namespace(catalog=None), (4, 3, 4), solving=True) == "paper"
+    assert np.prod(big) >= DESIGNS_LAYOUT_FROM
