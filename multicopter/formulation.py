@@ -161,6 +161,10 @@ class Formulation:
     """Column name → model units per SI unit, for the columns not in SI (see module doc)."""
     hover: HoverTable | None = None
     """Every design's hover point (n², throttle), as the build used it."""
+    design_arguments: dict[str, np.ndarray] = field(default_factory=dict)
+    """Per key of :attr:`pwl`, the approximation's argument at every design as the build made
+    it exact at or evaluated it: n² [p, m, b] for ``"n3"`` (x5), each propeller's arm distance
+    for ``"roll1"`` … ``"pitch4"`` [m]."""
 
     @property
     def exact_at_designs(self) -> bool:
@@ -203,7 +207,7 @@ class Formulation:
         if obj in ("flight-time", "power"):
             return self._n3_excess() * max(self._n3_coefficients(per_capacity=obj == "flight-time"))
         axis = "roll" if obj == "roll-inertia" else "pitch"
-        errors = [pwl.max_secant_error(lambda s: s / 2.0, self.model.bounds(pwl.x))
+        errors = [pwl.max_secant_error(square_slope_inverse, self.model.bounds(pwl.x))
                   for key, pwl in self.pwl.items() if key.startswith(axis)]
         mf = self.assumptions.frame_mass_per_length_kg_m
         lf = [float(physics.frame_arm_length_m(p.diameter_m, self.spec.n_actuators))
@@ -216,7 +220,7 @@ class Formulation:
     def _n3_excess(self) -> float:
         """The largest excess of eq. 60's secants over n³ where x5 can be [rev³/s³]."""
         pwl = self.pwl["n3"]
-        return pwl.max_secant_error(lambda s: (s / 1.5) ** 2, self.model.bounds(pwl.x))
+        return pwl.max_secant_error(cube_of_root_slope_inverse, self.model.bounds(pwl.x))
 
     def _n3_coefficients(self, per_capacity: bool) -> list[float]:
         """x17 / x6 per propeller (C_p ρ D⁵, eq. 61), or x21 / x6 per (propeller, battery)
@@ -362,6 +366,16 @@ def _cube_of_root_slope(v: Any) -> Any:
     return 1.5 * v**0.5
 
 
+def cube_of_root_slope_inverse(slope: Any) -> Any:
+    """(g′)⁻¹ of eq. 60's g(v) = v^1.5: the v where 1.5·v^0.5 = slope."""
+    return (slope / 1.5) ** 2
+
+
+def square_slope_inverse(slope: Any) -> Any:
+    """(g′)⁻¹ of eqs. 42–45's g(d) = d²: the d where 2d = slope."""
+    return slope / 2.0
+
+
 def _square_of_cube_root(y: Any) -> Any:
     return y ** (2.0 / 3.0)
 
@@ -372,6 +386,45 @@ def _square(v: Any) -> Any:
 
 def _square_slope(v: Any) -> Any:
     return 2.0 * v
+
+
+APPROXIMATED: dict[str, tuple[str, str, str, str]] = {
+    # key prefix: (equations, what x is, x's unit, g's unit)
+    "n3": ("eq. 60", "n³ = (n²)^1.5 of the hover speed, x = n² (x5)", "rev²/s²", "rev³/s³"),
+    "roll": ("eqs. 42–43", "distance² of arm k from the roll axis, x = its distance", "m",
+             "m²"),
+    "pitch": ("eqs. 44–45", "distance² of arm k from the pitch axis, x = its distance", "m",
+              "m²"),
+}
+"""The functions the formulation approximates (:attr:`Formulation.pwl`): ``"n3"`` and, per
+arm k = 1 … N_a/2, ``"roll{k}"`` and ``"pitch{k}"``."""
+
+
+def arm_axis_coefficients(n_actuators: int, assumptions: Assumptions) -> dict[str, np.ndarray]:
+    """|sin θ_k| (roll) and |cos θ_k| (pitch) of each arm: its distance from the axis per
+    unit of arm length, exactly 0 for an arm on the axis."""
+    theta = physics.arm_angles_rad(n_actuators, assumptions.arm_angle_offset)
+    coef = {"roll": np.abs(np.sin(theta)), "pitch": np.abs(np.cos(theta))}
+    for c in coef.values():  # cos(π/2) = 6e-17 is an arm on the axis: make it exactly 0
+        c[c < 1e-12] = 0.0
+    return coef
+
+
+def _on_axis(largest_distance_m: float) -> bool:
+    """Whether an arm whose distance from an axis is at most this lies on it (no
+    approximation: its distance² is 0)."""
+    return largest_distance_m <= 1e-12
+
+
+def approximated_functions(catalog: Catalog, assumptions: Assumptions, n_actuators: int
+                           ) -> tuple[str, ...]:
+    """The keys of :attr:`Formulation.pwl` that :func:`build` makes for this N_a: ``"n3"``,
+    then ``"roll{k}"`` and ``"pitch{k}"`` of every arm k not on that axis."""
+    lf_max = max(float(physics.frame_arm_length_m(p.diameter_m, n_actuators))
+                 for p in catalog.propellers)
+    coef = arm_axis_coefficients(n_actuators, assumptions)
+    return ("n3", *(f"{axis}{k + 1}" for axis in ("roll", "pitch")
+                    for k, c in enumerate(coef[axis]) if not _on_axis(float(c) * lf_max)))
 
 
 def _interval(values: Any) -> tuple[float, float]:
@@ -420,6 +473,7 @@ class _Builder(ABC):
         """τ of every (propeller, motor, battery), eqs. 32–39 [ms] (:func:`design.evaluate`'s)."""
         self.hover: HoverTable = hover
         self.pwl: dict[str, Any] = {}
+        self.design_arguments: dict[str, np.ndarray] = {}
         self.n_delta = self.layout.n_delta  # x_k is column n_delta + k − 1
         self._blocks: dict[str, list[Var]] = {}
         self._handles: list[Var] = []  # filled by _add_columns
@@ -554,6 +608,7 @@ class _Builder(ABC):
             objective_column=f"x{col}",
             units=self._units(),
             hover=self.hover,
+            design_arguments=self.design_arguments,
         )
 
     def limit_columns(self) -> LimitColumns:
@@ -701,6 +756,7 @@ class _Builder(ABC):
         self.bound(x6, 0, n2_max**1.5)
         design_n2 = np.minimum(self.hover.n2_rps2, n2_max)  # an ulp over x5's bound at most
         self.pwl["n3"] = self.approximate_n_cubed(x5, x6, n2_max, design_n2)
+        self.design_arguments["n3"] = design_n2
 
     def power_current_flight_time(self) -> None:
         rho = self.assumptions.air_density_kg_m3
@@ -769,10 +825,7 @@ class _Builder(ABC):
         """Eqs. 42–59: arm distances, their squares, actuator and frame inertias."""
         x7 = self.x(7)
         lf_max = max(self.arm_lengths)
-        theta = physics.arm_angles_rad(self.n_actuators, self.assumptions.arm_angle_offset)
-        coef = {"roll": np.abs(np.sin(theta)), "pitch": np.abs(np.cos(theta))}
-        for c in coef.values():  # cos(π/2) = 6e-17 is an arm on the axis: make it exactly 0
-            c[c < 1e-12] = 0.0
+        coef = arm_axis_coefficients(self.n_actuators, self.assumptions)
         frame_sum = {}
         act_sum = {}
         for axis, eqs in (("roll", (42, 46, 48, 52, 54)), ("pitch", (44, 49, 51, 55, 57))):
@@ -790,7 +843,7 @@ class _Builder(ABC):
                         "the paper writes no row for it: geometry assumption)",
                         _equations(eqs[0], eqs[0] + 1))
                 self.bound(d2k, 0, dmax**2)
-                if dmax <= 1e-12:
+                if _on_axis(dmax):
                     # An arm along this axis: its distance is 0 and so is its square; the
                     # approximation's rule 19a ([z1 <= 0] -> δ1 = 0) would make x = 0 infeasible.
                     self.eq(d2k, 0.0, f"eq{eqs[0]}[{axis}{k + 1}]",
@@ -802,6 +855,7 @@ class _Builder(ABC):
                     design_d = np.minimum(c * np.asarray(self.arm_lengths), dmax)
                     self.pwl[f"{axis}{k + 1}"] = self.arm_distance_squared(
                         axis, k, eqs[0], dk, d2k, dmax, design_d)
+                    self.design_arguments[f"{axis}{k + 1}"] = design_d
                 acts, frames = self.arm_inertias(axis, k, d2k, self.model.bounds(d2k)[1], eqs)
                 act_terms += acts
                 frame_terms += frames

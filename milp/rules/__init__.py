@@ -75,9 +75,11 @@ notation, and the one writer every form of every rule goes through):
                         [δ₁ ∧ … ∧ δₙ] → [lhs = f(x)], with no auxiliary column
 :mod:`.piecewise`       :func:`piecewise_linear`: the paper's approximation y ≈ g(x) of a
                         positive increasing function (its Fig. 3), written with the tables of
-                        rules 1, 19a and 19b, a one-hot row and a sum row
+                        rules 1, 19a and 19b, a one-hot row and a sum row;
+                        :func:`convex_line_errors`: each line's largest error from a convex g
 :mod:`.tangents`        :func:`tangent_envelope`: y ≥ g(x) for a convex g by its tangents;
-                        :func:`tangent_points`, :func:`tangent_breakpoints`
+                        :func:`tangent_points`, :func:`tangent_breakpoints`,
+                        :func:`envelope_pieces`
 :mod:`.forbid`          :func:`forbid_combination`: [δ₁ ∧ … ∧ δₖ] → [Σ_S δⱼ = 0], no big-M
 :mod:`.common`          the checks, m and M, ε, :class:`RuleRows`
 ======================  =====================================================================
@@ -97,12 +99,18 @@ from . import conditional, forbid, piecewise, rule1, rule4, rule19, tangents
 from .common import EPS_ABSOLUTE, EPS_RELATIVE, RuleRows, default_eps
 from .conditional import conditional_equalities, conditional_equality
 from .forbid import forbid_combination
-from .piecewise import PiecewiseLinear, piecewise_linear
+from .piecewise import PiecewiseLinear, convex_line_errors, piecewise_linear
 from .rule1 import product, products
 from .rule4 import product_all, product_alls
 from .rule19 import nonnegative_implies_off, nonpositive_implies_off
 from .table import Table
-from .tangents import TangentEnvelope, tangent_breakpoints, tangent_envelope, tangent_points
+from .tangents import (
+    TangentEnvelope,
+    envelope_pieces,
+    tangent_breakpoints,
+    tangent_envelope,
+    tangent_points,
+)
 
 TABLES: dict[str, Table] = {t.rule: t for t in (
     rule1.TABLE, rule4.TABLE, rule19.TABLE_19A, rule19.TABLE_19B, conditional.TABLE,
@@ -119,7 +127,9 @@ __all__ = [
     "TangentEnvelope",
     "conditional_equalities",
     "conditional_equality",
+    "convex_line_errors",
     "default_eps",
+    "envelope_pieces",
     "forbid_combination",
     "nonnegative_implies_off",
     "nonpositive_implies_off",

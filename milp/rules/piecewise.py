@@ -135,14 +135,33 @@ class PiecewiseLinear:
 
     def region_of(self, x: float) -> int:
         """The region (1 … N) whose interval holds x (at a breakpoint: the upper one)."""
-        x = self._check_x(x)
-        i = int(np.searchsorted(self.breakpoints_x, x, side="right"))
-        return min(max(i, 1), self.n_regions)
+        return int(self.regions_of(np.array([self._check_x(x)]))[0])
+
+    def regions_of(self, xs: np.ndarray) -> np.ndarray:
+        """:meth:`region_of` of every x of an array (each in [0, x_max])."""
+        xs = np.asarray(xs, dtype=float)
+        if xs.size and not (np.all(xs >= 0.0) and np.all(xs <= self.x_max)):
+            bad = float(xs[(xs < 0.0) | (xs > self.x_max) | np.isnan(xs)][0])
+            self._check_x(bad)  # raises, naming the first x outside the domain
+        i = np.searchsorted(self.breakpoints_x, xs, side="right")
+        return np.clip(i, 1, self.n_regions)
 
     def value(self, x: float) -> float:
         """The approximation at x ∈ [0, x_max]: the secant of x's region."""
-        i = self.region_of(x)
-        return float(self.slopes[i - 1] * x + self.intercepts[i - 1])
+        return float(self.values(np.array([self._check_x(x)]))[0])
+
+    def values(self, xs: np.ndarray) -> np.ndarray:
+        """:meth:`value` at every x of an array (each in [0, x_max])."""
+        xs = np.asarray(xs, dtype=float)
+        i = self.regions_of(xs) - 1
+        return self.slopes[i] * xs + self.intercepts[i]
+
+    def region_errors(self, derivative_inverse: Callable[[np.ndarray], np.ndarray]
+                      ) -> np.ndarray:
+        """max |g(x) − (aᵢx + kᵢ)| over each region, for a convex g, in closed form
+        (:func:`convex_line_errors`; ``derivative_inverse`` is (g′)⁻¹ on arrays)."""
+        return convex_line_errors(self.g, derivative_inverse, self.breakpoints_x[:-1],
+                                  self.breakpoints_x[1:], self.slopes, self.intercepts)
 
     def max_error(self) -> float:
         """max |g(x) − approximation(x)| over [0, x_max].
@@ -207,6 +226,48 @@ class PiecewiseLinear:
         if not 0.0 <= x <= self.x_max:
             raise ValueError(f"x = {x} is outside the domain [0, {self.x_max}] of {self.name}")
         return x
+
+
+def convex_line_errors(
+    g: Callable[[float], float],
+    derivative_inverse: Callable[[np.ndarray], np.ndarray],
+    x_low: np.ndarray,
+    x_high: np.ndarray,
+    slopes: np.ndarray,
+    intercepts: np.ndarray,
+) -> np.ndarray:
+    r"""max |g(x) − (aᵢx + kᵢ)| over [x_lowᵢ, x_highᵢ] for each line i, a convex g, in closed
+    form.
+
+    e(x) = g(x) − (aᵢx + kᵢ) is convex, so its largest value on an interval is at an end and
+    its least where g′(x) = aᵢ, at x = (g′)⁻¹(aᵢ) clipped to the interval; the largest |e| is
+    the larger of the two. Right for any line: a secant (e ≤ 0 inside), a tangent (e ≥ 0), or
+    neither.
+
+    Parameters
+    ----------
+    g : callable
+        The convex function (on arrays, or point by point).
+    derivative_inverse : callable
+        (g′)⁻¹ on arrays.
+    x_low, x_high : numpy.ndarray
+        Each line's interval.
+    slopes, intercepts : numpy.ndarray
+        aᵢ and kᵢ.
+
+    Returns
+    -------
+    numpy.ndarray
+        One error per line.
+    """
+    lo, hi = np.asarray(x_low, dtype=float), np.asarray(x_high, dtype=float)
+    a, k = np.asarray(slopes, dtype=float), np.asarray(intercepts, dtype=float)
+    with np.errstate(all="ignore"):
+        t = np.clip(np.nan_to_num(derivative_inverse(a), nan=0.0), lo, hi)
+    def error(at: np.ndarray) -> np.ndarray:
+        return np.abs(_on_grid(g, at) - (a * at + k))
+
+    return np.maximum(np.maximum(error(lo), error(hi)), error(t))
 
 
 def _cleaned(values: np.ndarray, tiny: float) -> list[float]:

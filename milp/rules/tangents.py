@@ -96,13 +96,10 @@ def tangent_breakpoints(
         raise ModelError(f"tangent points must increase strictly within (0, x_max = {x_max}]")
 
     def line(a: float) -> tuple[float, float]:
-        slope = float(derivative(a))
-        return slope, float(g(a)) - slope * a
+        return _line(g, derivative, a)
 
     def crossing(a: float, b: float) -> float:
-        (sa, ka), (sb, kb) = line(a), line(b)
-        c = (kb - ka) / (sa - sb) if sa != sb else 0.5 * (a + b)
-        return min(max(c, a), b)  # rounding may put it a hair outside [a, b]
+        return _crossing(g, derivative, a, b)
 
     def gap(c: float, a: float) -> float:
         s, k = line(a)
@@ -124,11 +121,58 @@ def tangent_breakpoints(
         pts = sorted([*pts, at])
     if len(pts) < n_regions:
         raise ModelError(f"could not place {n_regions} distinct tangents on [0, {x_max}]")
-    xs = [0.0] + [crossing(a, b) for a, b in zip(pts, pts[1:], strict=False)] + [float(x_max)]
-    lines = [line(a) for a in pts]
-    ys = [lines[0][0] * xs[0] + lines[0][1]]
-    ys += [s * x + k for (s, k), x in zip(lines, xs[1:], strict=True)]
-    return np.array(xs), np.array(ys)
+    xs, slopes, intercepts = envelope_pieces(pts, x_max, g, derivative)
+    ys = np.concatenate(([slopes[0] * xs[0] + intercepts[0]], slopes * xs[1:] + intercepts))
+    return xs, ys
+
+
+def _line(g: Callable[[float], float], derivative: Callable[[float], float], a: float
+          ) -> tuple[float, float]:
+    """The tangent of g at a as (slope, intercept)."""
+    slope = float(derivative(a))
+    return slope, float(g(a)) - slope * a
+
+
+def _crossing(g: Callable[[float], float], derivative: Callable[[float], float], a: float,
+              b: float) -> float:
+    """Where the tangents at a < b cross, in [a, b]."""
+    (sa, ka), (sb, kb) = _line(g, derivative, a), _line(g, derivative, b)
+    c = (kb - ka) / (sa - sb) if sa != sb else 0.5 * (a + b)
+    return min(max(c, a), b)  # rounding may put it a hair outside [a, b]
+
+
+def envelope_pieces(
+    points: Sequence[float] | np.ndarray,
+    x_max: float,
+    g: Callable[[float], float],
+    derivative: Callable[[float], float],
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    r"""The pieces of the largest of the tangents of a convex g at strictly increasing points.
+
+    Tangent i (at aᵢ) is the largest on [cᵢ₋₁, cᵢ], between its crossings with its neighbours
+    (c₀ = 0, cₙ = x_max): the envelope's linear pieces, one per tangent.
+
+    Parameters
+    ----------
+    points : array of float
+        a₁ < … < aₙ in (0, x_max].
+    x_max : float
+        The domain is [0, x_max].
+    g, derivative : callable
+        The convex function and its derivative.
+
+    Returns
+    -------
+    (breakpoints_x, slopes, intercepts) : numpy.ndarray
+        n + 1 piece ends from 0 to x_max, and tangent i's slope g′(aᵢ) and intercept
+        g(aᵢ) − aᵢ g′(aᵢ).
+    """
+    pts = [float(a) for a in np.asarray(points, dtype=float).ravel()]
+    if not pts:
+        raise ModelError("no tangent points: an envelope needs at least one")
+    lines = np.array([_line(g, derivative, a) for a in pts])
+    xs = [0.0] + [_crossing(g, derivative, a, b) for a, b in zip(pts, pts[1:], strict=False)]
+    return np.array([*xs, float(x_max)]), lines[:, 0].copy(), lines[:, 1].copy()
 
 
 @dataclass
@@ -166,6 +210,13 @@ class TangentEnvelope:
     def value(self, x: float) -> float:
         """The envelope at x: the largest tangent, the least y the rows allow."""
         return max(float(self.g(a)) + float(self.derivative(a)) * (x - a) for a in self.points)
+
+    def pieces(self, x_max: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The envelope's linear pieces on [0, x_max] (:func:`envelope_pieces`): each tangent
+        where it is the largest, the points taken in increasing order (a refinement appends
+        its point at the end of :attr:`points`)."""
+        return envelope_pieces(np.unique(np.asarray(self.points, dtype=float)), x_max, self.g,
+                               self.derivative)
 
     def is_exact_at(self, x: float, rel_tol: float = 1e-12) -> bool:
         """Whether the envelope equals g at x (to ``rel_tol``): some tangent touches there."""

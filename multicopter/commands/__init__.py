@@ -16,4 +16,5 @@ COMMANDS = [
     "catalog",
     "sweep",
     "pareto",
+    "approximation",
 ]

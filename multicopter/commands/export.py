@@ -17,11 +17,14 @@ objectives, in each layout (benchmarks/paper_from_mps.py, recorded in benchmarks
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
 
 from milp.lpformat import write_lp
 from milp.mps import write_mps
 from milp.npzformat import write_npz
 
+from ..assumptions import Assumptions
+from ..catalog import Catalog
 from ..constraints import add_limit_arguments
 from ..errors import UserInputError
 from ..formulation import OBJECTIVES, TEST_CASES, Formulation, build
@@ -62,10 +65,16 @@ def check_model_arguments(args: argparse.Namespace, *, require_problem: bool) ->
     check_problem_arguments(args)
 
 
-def formulation_from_args(args: argparse.Namespace, *, require_problem: bool) -> Formulation:
-    """Build the one MILP the arguments of :func:`add_model_arguments` describe."""
+def formulation_from_args(args: argparse.Namespace, *, require_problem: bool,
+                          check_inputs: Callable[[Catalog, Assumptions], None] | None = None
+                          ) -> Formulation:
+    """Build the one MILP the arguments of :func:`add_model_arguments` describe;
+    ``check_inputs(catalog, assumptions)`` checks a command's own arguments against them
+    before the build."""
     check_model_arguments(args, require_problem=require_problem)
     catalog, assumptions, layout = load_inputs(args)
+    if check_inputs is not None:
+        check_inputs(catalog, assumptions)
     return build(catalog, assumptions, make_spec(args, args.actuators, layout))
 
 
