@@ -364,7 +364,7 @@ def plot_approximation(approx: Approximation, path: str | Path) -> Path:
     ax_err.set_title("error of each region and at each design", fontsize=8)
     ax_err.set_xlabel(f"x [{a.x_unit}]")
     ax_err.set_ylabel(f"error [{a.g_unit}]")
-    ax_err.grid(True, alpha=0.2, which="both")
+    ax_err.grid(True, alpha=0.2)
     ax_err.legend(fontsize=7, loc="best")
     fig.tight_layout()
     out = Path(path)
