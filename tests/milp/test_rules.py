@@ -922,6 +922,63 @@ def test_max_secant_error_bounds_the_error_everywhere():
     assert inside <= part < bound
 
 
+def test_region_errors_are_the_largest_error_of_each_region_on_a_fine_grid():
+    m = Model("t")
+    x = m.add_column("x", 0.0, 40.0)
+    y = m.add_column("y", 0.0, 300.0)
+    pwl = rules.piecewise_linear(m, x, y, _pow15, 40.0, 7, name="g",
+                                 g_inverse=lambda v: v ** (2 / 3))
+    errors = pwl.region_errors(lambda s: (s / 1.5) ** 2)
+    for i, claimed in enumerate(errors):
+        t = np.linspace(pwl.breakpoints_x[i], pwl.breakpoints_x[i + 1], 4001)
+        seen = np.max(np.abs(t**1.5 - pwl.values(t)))
+        assert seen <= claimed * (1 + 1e-12) and seen >= claimed * (1 - 1e-6)
+    assert errors.max() == pytest.approx(pwl.max_error(), rel=1e-9)
+
+
+def test_convex_line_errors_for_lines_that_cross_g():
+    """A line that is neither secant nor tangent: the error is largest at an end or at the
+    deepest point below, whichever is larger."""
+    lo, hi = np.array([0.0, 1.0]), np.array([4.0, 9.0])
+    slopes, intercepts = np.array([1.0, 3.0]), np.array([0.5, -2.0])
+    errors = rules.convex_line_errors(lambda v: v**2, lambda s: s / 2.0, lo, hi, slopes,
+                                      intercepts)
+    for i in range(2):
+        t = np.linspace(lo[i], hi[i], 100001)
+        seen = np.max(np.abs(t**2 - (slopes[i] * t + intercepts[i])))
+        assert errors[i] == pytest.approx(seen, rel=1e-8)
+
+
+def test_vector_regions_and_values_agree_with_the_scalar_ones():
+    m = Model("t")
+    x = m.add_column("x", 0.0, 25.0)
+    y = m.add_column("y", 0.0, 200.0)
+    pwl = rules.piecewise_linear(m, x, y, _pow15, 25.0, 5, name="g")
+    t = np.concatenate((np.linspace(0.0, 25.0, 101), pwl.breakpoints_x))
+    assert pwl.regions_of(t).tolist() == [pwl.region_of(v) for v in t]
+    assert pwl.values(t).tolist() == [pwl.value(v) for v in t]
+    with pytest.raises(ValueError, match="outside the domain"):
+        pwl.regions_of(np.array([1.0, 26.0]))
+
+
+def test_envelope_pieces_are_the_largest_tangent_and_tangent_breakpoints_their_ends():
+    m = Model("t")
+    x = m.add_column("x", 0.0, 30.0)
+    y = m.add_column("y", -50.0, 200.0)
+    env = rules.tangent_envelope(m, x, y, _pow15, _pow15_slope, [20.0, 3.0], name="e")
+    env.add_point(m, 9.0)
+    xs, slopes, intercepts = env.pieces(30.0)
+    assert xs[0] == 0.0 and xs[-1] == 30.0 and np.all(np.diff(xs) > 0)
+    assert slopes.tolist() == [_pow15_slope(a) for a in (3.0, 9.0, 20.0)]
+    t = np.linspace(0.0, 30.0, 3001)
+    i = np.clip(np.searchsorted(xs, t, side="right"), 1, 3) - 1
+    np.testing.assert_allclose(slopes[i] * t + intercepts[i], [env.value(v) for v in t],
+                               rtol=1e-13, atol=1e-12)
+    bx, by = rules.tangent_breakpoints([3.0, 9.0, 20.0], 30.0, 3, _pow15, _pow15_slope)
+    assert bx.tolist() == xs.tolist()
+    assert by[1:].tolist() == (slopes * xs[1:] + intercepts).tolist()
+
+
 def test_forbid_combination_is_exact_on_one_hot_batteries():
     m = Model("t")
     p = m.add_binary("p")
