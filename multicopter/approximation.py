@@ -45,6 +45,10 @@ LINES = {
 }
 """What each region's line is (:attr:`Approximation.lines`)."""
 
+ROUND_OFF = 1e-12
+"""An error at a design below this fraction of g is round-off: the model is exact there (the
+tangents of the consistent and compact layouts give some 1e-16)."""
+
 _SLOPE_INVERSE: dict[str, Callable[[np.ndarray], np.ndarray]] = {
     "n3": cube_of_root_slope_inverse,
     "roll": square_slope_inverse,
@@ -152,6 +156,17 @@ class Approximation:
         """What the columns of :attr:`design_components` number."""
         return ("propeller", "motor", "battery") if self.function == "n3" else ("propeller",)
 
+    def largest_relative_design_error(self) -> float:
+        """max |approximation − g| / |g| over the designs (0 without designs)."""
+        if not self.design_g.size:
+            return 0.0
+        scale = np.maximum(np.abs(self.design_g), np.finfo(float).tiny)
+        return float(np.max(np.abs(self.design_errors) / scale))
+
+    def exact_at_designs(self, relative: float = ROUND_OFF) -> bool:
+        """Whether the model's value is g at every design, to ``relative`` of g."""
+        return self.largest_relative_design_error() <= relative
+
     def designs_per_region(self) -> np.ndarray:
         """How many designs each region holds."""
         return np.bincount(self.design_region - 1, minlength=self.n_regions)
@@ -184,6 +199,8 @@ class Approximation:
             "x_unit": self.x_unit, "g_unit": self.g_unit, "x_max": self.x_max,
             "n_regions": self.n_regions, "max_error": float(np.max(self.max_errors)),
             "designs_max_error": float(np.max(np.abs(errors))) if errors.size else 0.0,
+            "designs_max_relative_error": self.largest_relative_design_error(),
+            "exact_at_designs": self.exact_at_designs(),
             "regions": regions, "designs": designs,
         }
 
@@ -267,7 +284,10 @@ def format_approximation(approx: Approximation, max_rows: int = 40) -> str:
     table = tabulate(rows, headers=["region", "x_low", "x_high", "slope", "intercept",
                                     "max_error", "designs"], floatfmt=".6g")
     errors = a.design_errors
-    if errors.size:
+    if errors.size and a.exact_at_designs():
+        tail = (f"{errors.size} designs: the model is exact at every design (to round-off: at "
+                f"most {a.largest_relative_design_error():.2g} of g)")
+    elif errors.size:
         k = int(np.argmax(np.abs(errors)))
         which = ", ".join(f"{key} {c}" for key, c in
                           zip(a.component_keys, a.design_components[k], strict=True))
@@ -284,9 +304,11 @@ def plot_approximation(approx: Approximation, path: str | Path) -> Path:
     """Draw the approximation like the paper's Fig. 3 (matplotlib, imported here).
 
     Three panels: g over the whole domain with the regions' lines, their boundaries (faint
-    vertical lines) and the designs on the curve; a close-up of the regions around the design
-    with the largest error (or, where every design is exact, around the middle design); the
-    error of each region (steps) and at each design (markers), log scale.
+    vertical lines) and the designs on the curve (log-log when the smallest design's x is
+    below a twentieth of the domain); a close-up of the model's value − g over the regions
+    around the design with the largest error (or, where every design is exact, around one of
+    the region holding the most designs); the error of each region (steps) and at each design
+    (markers), log scale.
     """
     try:
         from matplotlib.collections import LineCollection
@@ -302,21 +324,34 @@ def plot_approximation(approx: Approximation, path: str | Path) -> Path:
              f"{'regions' if a.kind == 'regions' else 'envelope pieces'}, lines: {a.lines}")
     fig.suptitle(title, fontsize=9)
     errors = np.abs(a.design_errors)
-    k = int(np.argmax(errors)) if errors.size and errors.max() > 0 else (
-        int(np.argsort(a.design_x)[len(a.design_x) // 2]) if errors.size else None)
+    exact = a.exact_at_designs()
+    k = None
+    if errors.size:  # the close-up's design: the worst, or one in the most crowded region
+        k = int(np.argmax(errors) if not exact
+                else np.flatnonzero(a.design_region == np.argmax(a.designs_per_region()) + 1)[0])
 
     # g over the whole domain, the regions' lines, their boundaries and the designs on g
-    t = np.linspace(0.0, a.x_max, 1500)
+    # designs crowded near 0 (a wide catalog's big propellers, at low n²) are drawn on
+    # logarithmic axes, from below the smallest design and the first boundary
+    logarithmic = bool(a.design_x.size) and float(a.design_x.min()) < a.x_max / 20
+    left = (0.5 * min(float(a.design_x.min()), float(a.breakpoints_x[1]))
+            if logarithmic else 0.0)
+    t = np.geomspace(left, a.x_max, 1500) if logarithmic else np.linspace(0.0, a.x_max, 1500)
     ax_all.plot(t, a.g(t), color="black", lw=1.0, label="g(x)", zorder=3)
-    ends = np.column_stack([a.breakpoints_x[:-1], a.breakpoints_x[1:]])
+    ends = np.column_stack([np.maximum(a.breakpoints_x[:-1], left), a.breakpoints_x[1:]])
     segs = np.stack([ends, a.slopes[:, None] * ends + a.intercepts[:, None]], axis=-1)
     ax_all.add_collection(LineCollection(segs, colors="tab:blue", linewidths=0.6,
                                          label="the regions' lines", zorder=2))
     _boundaries(ax_all, a.breakpoints_x[1:-1])
     ax_all.plot(a.design_x, a.design_g, "o", ms=2.5, mfc="none", color="tab:orange",
                 label="designs (x, g(x))", zorder=4, rasterized=len(a.design_x) > 2000)
-    ax_all.set_xlim(0.0, a.x_max)
-    ax_all.set_ylim(min(0.0, float(a.g(0.0))), float(a.g(a.x_max)) * 1.02)
+    ax_all.set_xlim(left, a.x_max)
+    if logarithmic:
+        ax_all.set_xscale("log")
+        ax_all.set_yscale("log")
+        ax_all.set_ylim(0.5 * float(a.g(left)), 2.0 * float(a.g(a.x_max)))
+    else:
+        ax_all.set_ylim(min(0.0, float(a.g(0.0))), float(a.g(a.x_max)) * 1.02)
     ax_all.set_xlabel(f"x [{a.x_unit}]")
     ax_all.set_ylabel(f"g(x) [{a.g_unit}]")
     ax_all.grid(True, alpha=0.2)
@@ -342,25 +377,27 @@ def plot_approximation(approx: Approximation, path: str | Path) -> Path:
         ax_zoom.grid(True, alpha=0.2)
         which = ", ".join(f"{key} {c}" for key, c in
                           zip(a.component_keys, a.design_components[k], strict=True))
-        what = ("the largest error at a design" if errors[k] > 0
-                else "the middle design (exact at every design)")
-        ax_zoom.set_title(f"close-up: regions {first + 1}–{last} around {what} ({which}, x = "
-                          f"{a.design_x[k]:.6g}: error {a.design_errors[k]:+.3g} {a.g_unit})",
-                          fontsize=8)
+        what = ("exact at every design: a design of the region holding the most" if exact
+                else "the largest error at a design")
+        ax_zoom.set_title(f"close-up of regions {first + 1}–{last} around {which} at x = "
+                          f"{a.design_x[k]:.6g} {a.x_unit}, error {a.design_errors[k]:+.3g} "
+                          f"{a.g_unit}\n({what})", fontsize=8)
         ax_zoom.legend(fontsize=7, loc="best")
     # errors: each region's as a step over its interval, each design's as a marker
     positive = a.max_errors[a.max_errors > 0]
     floor = float(positive.min()) * 0.5 if positive.size else 1e-300
-    ax_err.stairs(np.maximum(a.max_errors, floor), a.breakpoints_x, color="tab:blue", lw=0.8,
+    ax_err.stairs(np.maximum(a.max_errors, floor),
+                  np.concatenate(([left], a.breakpoints_x[1:])), color="tab:blue", lw=0.8,
                   label="max |g − line| over each region")
     shown = errors > 0
+    note = (f" (exact: round-off, at most {a.largest_relative_design_error():.2g} of g)"
+            if errors.size and exact else "")
     ax_err.plot(a.design_x[shown], errors[shown], "o", ms=2.5, mfc="none", color="tab:red",
-                label="|model − g| at each design", rasterized=int(shown.sum()) > 2000)
-    if errors.size and not shown.any():
-        ax_err.text(0.5, 0.9, "the model is exact at every design", ha="center",
-                    transform=ax_err.transAxes, fontsize=8, color="tab:red")
+                label=f"|model − g| at each design{note}", rasterized=int(shown.sum()) > 2000)
     ax_err.set_yscale("log")
-    ax_err.set_xlim(0.0, a.x_max)
+    ax_err.set_xlim(left, a.x_max)
+    if logarithmic:
+        ax_err.set_xscale("log")
     ax_err.set_title("error of each region and at each design", fontsize=8)
     ax_err.set_xlabel(f"x [{a.x_unit}]")
     ax_err.set_ylabel(f"error [{a.g_unit}]")
