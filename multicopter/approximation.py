@@ -387,13 +387,16 @@ def plot_approximation(approx: Approximation, path: str | Path) -> Path:
     positive = a.max_errors[a.max_errors > 0]
     floor = float(positive.min()) * 0.5 if positive.size else 1e-300
     ax_err.stairs(np.maximum(a.max_errors, floor),
-                  np.concatenate(([left], a.breakpoints_x[1:])), color="tab:blue", lw=0.8,
+                  np.concatenate(([left], a.breakpoints_x[1:])), baseline=None, color="tab:blue",
+                  lw=0.8, zorder=3,
                   label="max |g − line| over each region")
     shown = errors > 0
     note = (f" (exact: round-off, at most {a.largest_relative_design_error():.2g} of g)"
             if errors.size and exact else "")
-    ax_err.plot(a.design_x[shown], errors[shown], "o", ms=2.5, mfc="none", color="tab:red",
-                label=f"|model − g| at each design{note}", rasterized=int(shown.sum()) > 2000)
+    many = int(shown.sum()) > 2000
+    ax_err.plot(a.design_x[shown], errors[shown], "o", ms=1.2 if many else 2.5, mfc="none",
+                color="tab:red", alpha=0.25 if many else 1.0, zorder=2,
+                label=f"|model − g| at each design{note}", rasterized=many)
     ax_err.set_yscale("log")
     ax_err.set_xlim(left, a.x_max)
     if logarithmic:
@@ -415,6 +418,8 @@ def _boundaries(ax: Any, xs: np.ndarray, most: int = 2000) -> None:
     if len(xs) <= most:
         ax.vlines(xs, 0, 1, transform=ax.get_xaxis_transform(), colors="0.55",
                   linewidths=0.3, alpha=0.5, label="region boundaries", zorder=1)
+    else:
+        ax.plot([], [], color="0.55", lw=0.3, label=f"{len(xs)} region boundaries (not drawn)")
 
 
 __all__ = [
