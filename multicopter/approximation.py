@@ -167,6 +167,11 @@ class Approximation:
         """Whether the model's value is g at every design, to ``relative`` of g."""
         return self.largest_relative_design_error() <= relative
 
+    def design_label(self, k: int) -> str:
+        """Design k (0-based) in words: ``"propeller 4, motor 1, battery 2"``."""
+        return ", ".join(f"{key} {c}" for key, c in
+                         zip(self.component_keys, self.design_components[k], strict=True))
+
     def designs_per_region(self) -> np.ndarray:
         """How many designs each region holds."""
         return np.bincount(self.design_region - 1, minlength=self.n_regions)
@@ -289,12 +294,17 @@ def format_approximation(approx: Approximation, max_rows: int = 40) -> str:
                 f"most {a.largest_relative_design_error():.2g} of g)")
     elif errors.size:
         k = int(np.argmax(np.abs(errors)))
-        which = ", ".join(f"{key} {c}" for key, c in
-                          zip(a.component_keys, a.design_components[k], strict=True))
+        which = a.design_label(k)
         relative = abs(errors[k]) / a.design_g[k] if a.design_g[k] else float("inf")
         tail = (f"{errors.size} designs; largest |approximation − g| at a design: "
                 f"{abs(errors[k]):.6g} {a.g_unit} ({relative:.3g} of g) at {which}, x = "
                 f"{a.design_x[k]:.6g} {a.x_unit}, region {a.design_region[k]}")
+        scale = np.maximum(np.abs(a.design_g), np.finfo(float).tiny)
+        j = int(np.argmax(np.abs(errors) / scale))
+        if j != k:
+            which = a.design_label(j)
+            tail += (f"; largest relative: {abs(errors[j]) / scale[j]:.3g} of g at {which}, "
+                     f"x = {a.design_x[j]:.6g} {a.x_unit}, region {a.design_region[j]}")
     else:
         tail = "no designs"
     return "\n".join([*head, *([note] if note else []), table, tail])
@@ -375,8 +385,7 @@ def plot_approximation(approx: Approximation, path: str | Path) -> Path:
         ax_zoom.set_xlabel(f"x [{a.x_unit}]")
         ax_zoom.set_ylabel(f"model − g [{a.g_unit}]")
         ax_zoom.grid(True, alpha=0.2)
-        which = ", ".join(f"{key} {c}" for key, c in
-                          zip(a.component_keys, a.design_components[k], strict=True))
+        which = a.design_label(k)
         what = ("exact at every design: a design of the region holding the most" if exact
                 else "the largest error at a design")
         ax_zoom.set_title(f"close-up of regions {first + 1}–{last} around {which} at x = "
