@@ -37,7 +37,18 @@ import numpy as np
 
 from .model import Model
 
-__all__ = ["MatrixStats", "MagnitudeRange", "StatsWarning", "matrix_stats"]
+__all__ = [
+    "CoefficientRanges",
+    "MagnitudeRange",
+    "MatrixStats",
+    "OutOfRange",
+    "StatsWarning",
+    "Trickle",
+    "coefficient_ranges",
+    "coefficients_outside",
+    "matrix_stats",
+    "trickle_flow",
+]
 
 
 @dataclass(frozen=True)
@@ -284,3 +295,179 @@ def matrix_stats(model: Model, *, feas_tol: float = 1e-6, int_tol: float = 1e-6)
         int_tol=int_tol,
         warnings=warnings,
     )
+
+
+# ----------------------------------------------------------------------------
+# Coefficient ranges of a part of the model, coefficients outside a range, trickle flow
+# ----------------------------------------------------------------------------
+
+#: The range of |a_ij| outside which a coefficient is flagged (Gurobi's and HiGHS's advice).
+SMALL_COEFFICIENT = 1e-5
+LARGE_COEFFICIENT = 1e5
+
+
+@dataclass(frozen=True)
+class CoefficientRanges:
+    """The nonzero magnitudes of one part of a model (HiGHS's "Coefficient ranges").
+
+    ``matrix`` over the entries a_ij of the part's rows and columns; ``rhs`` over the finite
+    sides of its rows; ``bounds`` over the finite bounds and ``objective`` over the
+    objective coefficients of its columns.
+    """
+
+    matrix: MagnitudeRange
+    rhs: MagnitudeRange
+    bounds: MagnitudeRange
+    objective: MagnitudeRange
+
+    def to_json(self) -> dict[str, Any]:
+        """``{"matrix": {"count", "min_abs", "max_abs", "ratio"}, …}``."""
+        return {k: {"count": r.count, "min_abs": r.min_abs, "max_abs": r.max_abs,
+                    "ratio": r.ratio}
+                for k, r in (("matrix", self.matrix), ("rhs", self.rhs),
+                             ("bounds", self.bounds), ("objective", self.objective))}
+
+
+def coefficient_ranges(
+    form: Any, rows: np.ndarray | None = None, columns: np.ndarray | None = None
+) -> CoefficientRanges:
+    """The coefficient ranges of the rows ``rows`` and the columns ``columns`` of a model.
+
+    Parameters
+    ----------
+    form : MatrixForm
+        ``model.matrix()``.
+    rows, columns : array of int, optional
+        Row and column indices. ``matrix`` ranges over the entries in both, ``rhs`` over the
+        rows, ``bounds`` and ``objective`` over the columns. Given rows only, the columns are
+        those the rows touch; given columns only, the rows are those the columns appear in;
+        given neither, the whole model.
+    """
+    A = form.A.tocsr()
+    if rows is not None and columns is None:  # the columns those rows touch
+        columns = np.unique(A[np.asarray(rows, dtype=np.int64)].indices)
+    elif columns is not None and rows is None:  # the rows those columns touch
+        rows = np.unique(A.tocsc()[:, np.asarray(columns, dtype=np.int64)].indices)
+    rows = np.arange(A.shape[0]) if rows is None else np.asarray(rows, dtype=np.int64)
+    columns = np.arange(A.shape[1]) if columns is None else np.asarray(columns, dtype=np.int64)
+    sub = A[rows][:, columns]
+    lo, hi = form.row_lower[rows], form.row_upper[rows]
+    equal = np.isfinite(lo) & (lo == hi)
+    sides = np.concatenate([lo[np.isfinite(lo)], hi[np.isfinite(hi) & ~equal]])
+    bounds = np.concatenate([form.col_lower[columns], form.col_upper[columns]])
+    return CoefficientRanges(MagnitudeRange.of(sub.data), MagnitudeRange.of(sides),
+                             MagnitudeRange.of(bounds), MagnitudeRange.of(form.c[columns]))
+
+
+@dataclass(frozen=True)
+class OutOfRange:
+    """One coefficient a_ij with |a_ij| outside [low, high]."""
+
+    row: int
+    column: int
+    value: float
+
+
+def coefficients_outside(
+    form: Any, low: float = SMALL_COEFFICIENT, high: float = LARGE_COEFFICIENT
+) -> list[OutOfRange]:
+    """Every nonzero a_ij with |a_ij| < low or > high, largest deviation first.
+
+    Parameters
+    ----------
+    form : MatrixForm
+        ``model.matrix()``.
+    low, high : float
+        The range; 1e-5 and 1e5 by default (the thresholds Gurobi's guidelines and HiGHS's
+        model checks use).
+    """
+    if not (0 < low < high):
+        raise ValueError(f"coefficients_outside: need 0 < low < high, got {low}, {high}")
+    coo = form.A.tocoo()
+    mag = np.abs(coo.data)
+    mask = (mag > 0) & ((mag < low) | (mag > high))
+    score = np.where(mag < low, low / np.maximum(mag, 1e-300), mag / high)[mask]
+    order = np.argsort(-score, kind="stable")
+    r, c, v = coo.row[mask][order], coo.col[mask][order], coo.data[mask][order]
+    return [OutOfRange(int(i), int(j), float(a)) for i, j, a in zip(r, c, v, strict=True)]
+
+
+@dataclass(frozen=True)
+class Trickle:
+    """How far an integer column off by ``int_tol`` moves a continuous column in one row.
+
+    In row i, with a_ij on the integer column j and a_ik on the continuous column k, a δ_j
+    that the integrality tolerance accepts (δ = int_tol for 0, 1 − int_tol for 1) shifts the
+    row by |a_ij|·int_tol, which column k can take up by ``trickle = |a_ij|·int_tol / |a_ik|``:
+    a switched-off k can reach ``trickle`` (the trickle flow of big-M models).
+
+    Attributes
+    ----------
+    row, integer_column, column : int
+        Row i, the integer column j and the continuous column k (the worst pair of the row).
+    trickle : float
+        |a_ij|·int_tol / |a_ik|, in k's units.
+    resolution : float
+        What k must resolve (given by the caller).
+    """
+
+    row: int
+    integer_column: int
+    column: int
+    trickle: float
+    resolution: float
+
+    @property
+    def ratio(self) -> float:
+        """trickle / resolution: above 1 the tolerance hides a difference k must resolve."""
+        return self.trickle / self.resolution
+
+
+def trickle_flow(form: Any, int_tol: float, resolution: np.ndarray) -> list[Trickle]:
+    """For each row with an integer and a continuous column, its worst :class:`Trickle`.
+
+    Parameters
+    ----------
+    form : MatrixForm
+        ``model.matrix()``.
+    int_tol : float
+        The integrality tolerance of the solver (a value within it of an integer counts as
+        integral).
+    resolution : numpy.ndarray
+        Per column, the smallest difference of that quantity that matters (> 0; ``nan``
+        or ``inf`` for a column not to be judged).
+
+    Returns
+    -------
+    list of Trickle
+        One per row that has both kinds of column and a judged continuous column, the worst
+        pair of each (largest trickle / resolution), worst row first.
+    """
+    if not 0 < int_tol < 1:
+        raise ValueError(f"trickle_flow: int_tol must be in (0, 1), got {int_tol}")
+    resolution = np.asarray(resolution, dtype=float)
+    if resolution.shape != (form.A.shape[1],):
+        raise ValueError(f"trickle_flow: one resolution per column needed "
+                         f"({form.A.shape[1]}), got shape {resolution.shape}")
+    judged = np.isfinite(resolution) & (resolution > 0)
+    integer = form.integrality.astype(bool)
+    A = form.A.tocsr()
+    out: list[Trickle] = []
+    for i in range(A.shape[0]):
+        s, e = A.indptr[i], A.indptr[i + 1]
+        cols, vals = A.indices[s:e], np.abs(A.data[s:e])
+        keep = vals > 0
+        cols, vals = cols[keep], vals[keep]
+        ints = integer[cols]
+        conts = ~ints & judged[cols]
+        if not ints.any() or not conts.any():
+            continue
+        j_pos = int(np.argmax(np.where(ints, vals, -1.0)))  # the largest integer coefficient
+        shift = vals[j_pos] * int_tol
+        k_cols, k_vals = cols[conts], vals[conts]
+        ratios = shift / k_vals / resolution[k_cols]
+        k = int(np.argmax(ratios))
+        out.append(Trickle(i, int(cols[j_pos]), int(k_cols[k]), float(shift / k_vals[k]),
+                           float(resolution[k_cols[k]])))
+    out.sort(key=lambda t: -t.ratio)
+    return out

@@ -22,6 +22,7 @@ turn them into text.
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import math
 import re
@@ -33,10 +34,19 @@ import numpy as np
 from tabulate import tabulate
 
 from milp import rules
-from milp.stats import matrix_stats
+from milp.bigm import root_lp_bound, tighten_big_m
+from milp.bnb.options import BnbOptions
+from milp.stats import (
+    LARGE_COEFFICIENT,
+    SMALL_COEFFICIENT,
+    coefficient_ranges,
+    coefficients_outside,
+    matrix_stats,
+    trickle_flow,
+)
 
 from .errors import UserInputError
-from .formulation import Formulation, Spec, build
+from .formulation import OBJECTIVES, Formulation, Spec, build
 from .layout import LAYOUTS, SCALAR_DESCRIPTIONS, equation_ranges
 
 # ----------------------------------------------------------------------------
@@ -778,8 +788,6 @@ def audit(
 
 
 def _replace(spec: Spec, layout: str) -> Spec:
-    import dataclasses
-
     return dataclasses.replace(spec, layout=layout)
 
 
@@ -884,3 +892,190 @@ def format_audit(a: dict[str, Any], *, show_all: bool = False) -> str:
     ]
     return "\n".join(out)
 
+
+
+# ----------------------------------------------------------------------------
+# Numerics: coefficient ranges, out-of-range coefficients, trickle flow, tightest M
+# ----------------------------------------------------------------------------
+
+RELATIVE_RESOLUTION = 1e-4
+"""The share of a quantity's own scale (its largest |bound|) that the model must resolve.
+
+The paper prints its results to three or four significant digits (Tables 8–10), and two
+catalog designs that differ by less than 1e-4 of a quantity's range are a tie for every
+figure it reports; a trickle below that changes no printed digit and no pick."""
+
+
+def numerics(form: Formulation, *, int_tol: float | None = None,
+             tighten: bool = True) -> dict[str, Any]:
+    """Coefficient ranges (overall, per equation, per Table 4 block), the coefficients outside
+    [1e-5, 1e5], the rows with trickle flow and the paper's M against the tightest M.
+
+    Parameters
+    ----------
+    form : Formulation
+        The assembled model.
+    int_tol : float, optional
+        The integrality tolerance to judge trickle flow by; default the branch-and-bound's
+        (:class:`milp.bnb.BnbOptions`).
+    tighten : bool
+        Probe every rule 1/19a/19b boolean for the tightest M (:func:`milp.bigm.tighten_big_m`)
+        and solve the root LP of both models for every objective of Table 1.
+
+    Returns
+    -------
+    dict
+        ``int_tol``, ``coefficient_limits``, ``ranges`` (``overall``, ``by_equation``,
+        ``by_block``), ``outside``, ``trickle`` and ``big_m`` (see ``reference/NUMERICS.md``).
+    """
+    defaults = BnbOptions()
+    int_tol = defaults.int_tol if int_tol is None else float(int_tol)
+    model, layout = form.model, form.layout
+    mf = model.matrix()
+    rows = model.rows()
+    names = mf.col_names
+    row_eq = [equation_key(r.label) for r in rows]
+    block_of: dict[int, str] = {}
+    for b in layout.blocks.values():
+        for n in b.names():
+            block_of[model.index(n)] = b.key
+
+    by_eq_rows: dict[str, list[int]] = defaultdict(list)
+    for i, key in enumerate(row_eq):
+        by_eq_rows[key].append(i)
+    by_equation = []
+    for key, idx in by_eq_rows.items():
+        r = coefficient_ranges(mf, rows=np.asarray(idx))
+        by_equation.append({"key": key, "cites": row_equations(rows[idx[0]]),
+                            "rows": len(idx), **r.to_json()})
+    by_block = []
+    for b in layout.blocks.values():
+        cols = np.asarray([model.index(n) for n in b.names()])
+        r = coefficient_ranges(mf, columns=cols)
+        by_block.append({"key": b.key, "symbol": b.symbol, "description": b.description,
+                         **r.to_json()})
+
+    outside = [{"row": rows[o.row].label, "equation": row_eq[o.row],
+                "column": names[o.column], "block": block_of.get(o.column),
+                "value": o.value} for o in coefficients_outside(mf)]
+
+    scale = np.maximum(np.abs(np.where(np.isfinite(mf.col_lower), mf.col_lower, 0.0)),
+                       np.abs(np.where(np.isfinite(mf.col_upper), mf.col_upper, 0.0)))
+    resolution = np.where(scale > 0, RELATIVE_RESOLUTION * scale, np.nan)
+    trickles = trickle_flow(mf, int_tol, resolution)
+    trickle_rows = [{"row": rows[t.row].label, "equation": row_eq[t.row],
+                     "rule": rows[t.row].meta.get("rule"),
+                     "integer_column": names[t.integer_column], "column": names[t.column],
+                     "trickle": t.trickle, "resolution": t.resolution, "ratio": t.ratio}
+                    for t in trickles]
+    flagged = [t for t in trickle_rows if t["ratio"] > 1.0]
+
+    big_m: dict[str, Any] | None = None
+    if tighten:
+        tight = tighten_big_m(model, int_tol=int_tol, feas_tol=defaults.feas_tol)
+        apps = [{"application": a.application, "rule": a.rule, "equation":
+                 equation_key(a.application), "delta": a.delta, "m": a.m, "M": a.M,
+                 "m_on": a.m_on, "M_on": a.M_on, "m_off": a.m_off, "M_off": a.M_off,
+                 "impossible": a.impossible} for a in tight.applications]
+        per_rule: dict[str, dict[str, Any]] = {}
+        for a in tight.applications:
+            s = per_rule.setdefault(a.rule, {"count": 0, "tightened": 0,
+                                             "largest_written": 0.0, "largest_tightest": 0.0,
+                                             "shrink": []})
+            if a.size > 0:
+                s["shrink"].append(a.tight_size / a.size)
+            s["count"] += 1
+            pairs = [(a.m, a.m_on), (a.M, a.M_on), (a.m, a.m_off), (a.M, a.M_off)]
+            if any(t is not None and abs(t - w) > 1e-9 * max(1.0, abs(w)) for w, t in pairs):
+                s["tightened"] += 1
+            s["largest_written"] = max(s["largest_written"], a.size)
+            s["largest_tightest"] = max(s["largest_tightest"], a.tight_size)
+        for s in per_rule.values():
+            shrink = s.pop("shrink")
+            s["median_shrink"] = float(np.median(shrink)) if shrink else None
+        root = {}
+        paper_form, tight_form = mf, tight.form
+        for objective, (col, sense, _) in OBJECTIVES.items():
+            c = np.zeros(mf.n)
+            c[model.index(f"x{col}")] = 1.0
+            maximize = sense == "maximize"
+            root[objective] = {
+                "column": f"x{col}", "sense": sense,
+                "paper_M": root_lp_bound(dataclasses.replace(paper_form, c=c, c0=0.0, Q=None,
+                                                             maximize=maximize)),
+                "tightest_M": root_lp_bound(dataclasses.replace(tight_form, c=c, c0=0.0,
+                                                                Q=None, maximize=maximize)),
+            }
+        big_m = {"applications": apps, "per_rule": per_rule, "changed_rows": tight.changed_rows,
+                 "left_as_written": tight.skipped, "root_lp": root}
+
+    return {
+        "int_tol": int_tol,
+        "coefficient_limits": [SMALL_COEFFICIENT, LARGE_COEFFICIENT],
+        "ranges": {"overall": coefficient_ranges(mf).to_json(),
+                   "by_equation": by_equation, "by_block": by_block},
+        "outside": outside,
+        "trickle": {"relative_resolution": RELATIVE_RESOLUTION, "rows": len(trickle_rows),
+                    "worst": trickle_rows[:20], "flagged": flagged},
+        "big_m": big_m,
+    }
+
+
+def _range_cells(r: dict[str, Any]) -> list[str]:
+    return [f"[{_fmt(r[k]['min_abs'])}, {_fmt(r[k]['max_abs'])}]"
+            for k in ("matrix", "bounds", "rhs", "objective")]
+
+
+def format_numerics(nm: dict[str, Any], *, show_all: bool = False) -> str:
+    """The text of :func:`numerics`: HiGHS-style coefficient ranges and the findings."""
+    lo_lim, hi_lim = nm["coefficient_limits"]
+    o = nm["ranges"]["overall"]
+    out = ["Coefficient ranges (nonzero |values|):"]
+    for key, word in (("matrix", "Matrix"), ("objective", "Cost"), ("bounds", "Bound"),
+                      ("rhs", "RHS")):
+        out.append(f"  {word:<7}[{_fmt(o[key]['min_abs'])}, {_fmt(o[key]['max_abs'])}]")
+    heads = ["matrix", "bounds", "rhs", "objective"]
+    out += ["", "By equation",
+            tabulate([[e["key"], equation_ranges(e["cites"]) or "-", e["rows"],
+                       *_range_cells(e)] for e in nm["ranges"]["by_equation"]],
+                     headers=["label", "eqs.", "rows", *heads]),
+            "", "By Table 4 block (columns)",
+            tabulate([[b["symbol"], b["description"][:44], *_range_cells(b)]
+                      for b in nm["ranges"]["by_block"]], headers=["block", "meaning", *heads])]
+    outside = nm["outside"]
+    out += ["", f"Coefficients outside [{_fmt(lo_lim)}, {_fmt(hi_lim)}]: {len(outside)}"]
+    shown = outside if show_all else outside[:15]
+    out += [f"  {e['row']:<26} ({e['equation']}) {_fmt(e['value'])}·{e['column']}"
+            for e in shown]
+    if len(outside) > len(shown):
+        out.append(f"  … and {len(outside) - len(shown)} more (--all or --json)")
+    t = nm["trickle"]
+    out += ["", f"Trickle flow at int_tol = {_fmt(nm['int_tol'])}: a boolean off by int_tol "
+            "moves a continuous column by |a_δ|·int_tol/|a_x|; judged against "
+            f"{_fmt(t['relative_resolution'])} of the column's own scale (its largest |bound|)",
+            f"  rows judged: {t['rows']}; rows above the resolution: {len(t['flagged'])}"]
+    worst = t["flagged"] if t["flagged"] else t["worst"][:5]
+    if worst:
+        out.append("  " + ("flagged:" if t["flagged"] else "the closest rows:"))
+        out += [f"    {w['row']:<26} ({w['equation']}, {w['rule'] or 'row as written'}): "
+                f"{w['integer_column']} moves {w['column']} by {_fmt(w['trickle'])} "
+                f"(resolution {_fmt(w['resolution'])}, ratio {_fmt(w['ratio'])})"
+                for w in worst[:15]]
+    bm = nm["big_m"]
+    if bm is not None:
+        out += ["", "The paper's M (over the box of column bounds) against the tightest M (f's "
+                "bounds with the boolean probed at 1 and at 0, rows propagated)",
+                tabulate([[k, v["count"], v["tightened"], _fmt(v["largest_written"]),
+                           _fmt(v["largest_tightest"]), _fmt(v["median_shrink"])]
+                          for k, v in bm["per_rule"].items()],
+                         headers=["rule", "applications", "tightened", "largest |M| written",
+                                  "largest |M| tightest", "median tightest/written"]),
+                f"  rows rewritten: {bm['changed_rows']}; left as written: "
+                + (", ".join(f"{k} ×{v}" for k, v in bm["left_as_written"].items()) or "none"),
+                "", "Root LP bound under each",
+                tabulate([[k, r["column"], r["sense"], _fmt(r["paper_M"]["bound"]),
+                           _fmt(r["tightest_M"]["bound"]), r["paper_M"]["iterations"],
+                           r["tightest_M"]["iterations"]] for k, r in bm["root_lp"].items()],
+                         headers=["objective", "column", "sense", "paper M", "tightest M",
+                                  "iterations", "iterations"])]
+    return "\n".join(out)

@@ -1,0 +1,308 @@
+r"""The tightest big-M constants a model's bounds and rows allow, and the root LP bound of each.
+
+A rule of :mod:`milp.rules` takes m = min f(x) and M = max f(x) over the box of column bounds
+(the paper's definition, by interval arithmetic). Each of its rows, however, only has to hold
+at one value of its boolean δ, so each constant only has to bound f on the points with that δ:
+
+=========  =====================================  ==============================
+rule 1     r1 −M·δ + z ≤ 0,  r2 m·δ − z ≤ 0        bind at δ = 1: m, M of f | δ = 1
+           r3 z ≤ f − m(1−δ), r4 z ≥ f − M(1−δ)    bind at δ = 0: m, M of f | δ = 0
+rule 19a   −f + (ε − m)·δ ≤ −m                     m matters at δ = 0 only
+rule 19b   f + (M + ε)·δ ≤ M                       M matters at δ = 0 only
+=========  =====================================  ==============================
+
+:func:`tighten_big_m` probes each such δ: it fixes δ = 1, then δ = 0, propagates the rows
+(:class:`milp.bnb.propagate.Propagator`, the search's own propagation, from the root's
+propagated box) and takes the bounds of f over the box that results. Every feasible point
+with that δ lies in it, so the constants stay valid; they are never looser than the paper's.
+The rows are written again through the rule's own table (:meth:`milp.rules.Table.rows_for`),
+rule 1 with (m₁, M₁) for rows 1–2 and (m₀, M₀) for rows 3–4. A probe that proves a value of
+δ impossible leaves that side's constants as they were. Rules 4 and the conditional equality
+are left as written.
+
+:func:`root_lp_bound` solves the LP relaxation of a model's arrays (HiGHS through
+``scipy.optimize.linprog``), for the comparison of the two.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.optimize import linprog
+
+from .bnb.problem import build_problem
+from .bnb.propagate import Propagator
+from .model import LinExpr, MatrixForm, Model
+from .rowstore import split_item_row
+from .rules import rule1, rule19
+
+__all__ = ["Tightened", "TightenedApplication", "root_lp_bound", "tighten_big_m"]
+
+_TABLES = {"rule 1": rule1.TABLE, "rule 19a": rule19.TABLE_19A, "rule 19b": rule19.TABLE_19B}
+
+
+@dataclass
+class TightenedApplication:
+    """One rule application: the constants as written and the tightest ones found.
+
+    Attributes
+    ----------
+    application : str
+        The rule application's label (its rows are ``f"{application}.r1"`` …).
+    rule : str
+        ``"rule 1"``, ``"rule 19a"`` or ``"rule 19b"``.
+    delta : str
+        The boolean column probed.
+    m, M : float
+        The constants as written (over the box of column bounds).
+    m_on, M_on : float or None
+        Bounds of f when δ = 1 (rule 1's rows 1–2); None where no row uses them or δ = 1 is
+        impossible.
+    m_off, M_off : float or None
+        Bounds of f when δ = 0 (rule 1's rows 3–4, rule 19a's m, rule 19b's M).
+    impossible : list of int
+        The values of δ the probe proved infeasible.
+    """
+
+    application: str
+    rule: str
+    delta: str
+    m: float
+    M: float
+    m_on: float | None = None
+    M_on: float | None = None
+    m_off: float | None = None
+    M_off: float | None = None
+    impossible: list[int] = field(default_factory=list)
+
+    @property
+    def size(self) -> float:
+        """max(|m|, |M|) as written."""
+        return max(abs(self.m), abs(self.M))
+
+    @property
+    def tight_size(self) -> float:
+        """The largest |constant| the tightened rows use."""
+        used = [v for v in (self.m_on, self.M_on, self.m_off, self.M_off) if v is not None]
+        if self.rule == "rule 19a":
+            used += [self.M]  # recorded, not used by the row
+        if self.rule == "rule 19b":
+            used += [self.m]
+        return max((abs(v) for v in used), default=self.size)
+
+
+@dataclass
+class Tightened:
+    """What :func:`tighten_big_m` found and the model's arrays with the tightened rows.
+
+    Attributes
+    ----------
+    applications : list of TightenedApplication
+        Every rule 1, 19a and 19b application, in row order.
+    form : MatrixForm
+        The model's arrays with those applications' rows rewritten (same rows, same order).
+    changed_rows : int
+        Rows whose numbers changed.
+    skipped : dict
+        Rule → how many applications were left as written (other rules, or rows whose δ
+        could not be told apart from z).
+    """
+
+    applications: list[TightenedApplication]
+    form: MatrixForm
+    changed_rows: int
+    skipped: dict[str, int]
+
+
+def _range(e: LinExpr, lo: np.ndarray, hi: np.ndarray) -> tuple[float, float]:
+    low = high = e.constant
+    for j, a in e.terms.items():
+        if a > 0:
+            low += a * lo[j]
+            high += a * hi[j]
+        else:
+            low += a * hi[j]
+            high += a * lo[j]
+    return float(low), float(high)
+
+
+def tighten_big_m(model: Model, *, int_tol: float = 1e-6, feas_tol: float = 1e-6) -> Tightened:
+    """Probe every rule 1, 19a and 19b boolean and rewrite the rows with the tightest constants.
+
+    Parameters
+    ----------
+    model : Model
+        A model whose rule rows record ``rule``, ``m``, ``M`` (and ``eps``) and ``sources``
+        in their meta, as :mod:`milp.rules` writes them.
+    int_tol, feas_tol : float
+        The tolerances of the propagation (those of the branch-and-bound).
+
+    Returns
+    -------
+    Tightened
+    """
+    mf = model.matrix()
+    rows = model.rows()
+    names = mf.col_names
+    index = {n: j for j, n in enumerate(names)}
+    binary = mf.integrality.astype(bool) & (mf.col_lower >= 0) & (mf.col_upper <= 1)
+    problem = build_problem(model, int_tol)
+    propagator = Propagator(problem, feas_tol)
+    root = propagator.run(problem.lower, problem.upper)
+    if root.infeasible or root.box is None:
+        start_lo, start_hi = problem.lower, problem.upper
+    else:
+        start_lo, start_hi = root.box
+
+    groups: dict[str, list[int]] = defaultdict(list)
+    skipped: dict[str, int] = defaultdict(int)
+    for i, r in enumerate(rows):
+        rule = r.meta.get("rule")
+        if rule is None or r.meta.get("M") is None:
+            continue
+        split = split_item_row(r.label)
+        if rule not in _TABLES or split is None:
+            if split is None or split[1] == 1:
+                skipped[str(rule)] += 1
+            continue
+        groups[split[0]].append(i)
+
+    probes: dict[tuple[int, int], tuple[np.ndarray, np.ndarray] | None] = {}
+
+    def probe(j: int, value: int) -> tuple[np.ndarray, np.ndarray] | None:
+        key = (j, value)
+        if key not in probes:
+            lo, hi = problem.lower.copy(), problem.upper.copy()
+            lo[j] = hi[j] = float(value)
+            out = propagator.run(lo, hi, start=(start_lo, start_hi))
+            probes[key] = None if out.infeasible or out.box is None else out.box
+        return probes[key]
+
+    A = mf.A.tocsr()
+    new_rows: dict[int, tuple[list[int], list[float], float, float]] = {}
+    applications: list[TightenedApplication] = []
+    for stem, idx in groups.items():
+        meta = rows[idx[0]].meta
+        rule = meta["rule"]
+        source_cols = {index[n] for n in meta.get("sources", {})}
+        cols_of = [dict(zip(A.indices[A.indptr[i]:A.indptr[i + 1]].tolist(),
+                            A.data[A.indptr[i]:A.indptr[i + 1]].tolist(), strict=True))
+                   for i in idx]
+        others = set().union(*(set(c) for c in cols_of)) - source_cols
+        deltas = [j for j in others if binary[j]]
+        if len(deltas) != 1 or (rule == "rule 1" and (len(idx) != 4 or len(others) != 2)):
+            skipped[rule] += 1
+            continue
+        d = deltas[0]
+        m, M = float(meta["m"]), float(meta["M"])
+        eps = float(meta.get("eps", 0.0))
+        last = cols_of[-1]
+        if rule == "rule 1":  # r4: M·δ − z + f ≤ M, so f's terms and M − c = upper
+            f = LinExpr({j: last[j] for j in source_cols if j in last},
+                        M - float(mf.row_upper[idx[3]]))
+        elif rule == "rule 19a":  # −f + (ε − m)·δ ≤ −m: upper = −m + c
+            f = LinExpr({j: -last[j] for j in source_cols if j in last},
+                        float(mf.row_upper[idx[0]]) + m)
+        else:  # rule 19b: f + (M + ε)·δ ≤ M: upper = M − c
+            f = LinExpr({j: last[j] for j in source_cols if j in last},
+                        M - float(mf.row_upper[idx[0]]))
+        app = TightenedApplication(stem, rule, names[d], m, M)
+        off = probe(d, 0)
+        if off is None:
+            app.impossible.append(0)
+        else:
+            lo0, hi0 = _range(f, *off)
+            app.m_off, app.M_off = max(m, lo0), min(M, hi0)
+        if rule == "rule 1":
+            on = probe(d, 1)
+            if on is None:
+                app.impossible.append(1)
+            else:
+                lo1, hi1 = _range(f, *on)
+                app.m_on, app.M_on = max(m, lo1), min(M, hi1)
+            z = next(j for j in others if j != d)
+            table = rule1.TABLE
+            first = table.rows_for({"z": z, "delta": d}, {"f": f},
+                                   {"m": m if app.m_on is None else app.m_on,
+                                    "M": M if app.M_on is None else app.M_on})
+            second = table.rows_for({"z": z, "delta": d}, {"f": f},
+                                    {"m": m if app.m_off is None else app.m_off,
+                                     "M": M if app.M_off is None else app.M_off})
+            written = first[:2] + second[2:]
+        else:
+            constants = {"m": m, "M": M, "eps": eps}
+            if rule == "rule 19a" and app.m_off is not None:
+                constants["m"] = app.m_off
+            if rule == "rule 19b" and app.M_off is not None:
+                constants["M"] = app.M_off
+            written = _TABLES[rule].rows_for({"delta": d}, {"f": f}, constants)
+        for i, row in zip(idx, written, strict=True):
+            new_rows[i] = row
+        applications.append(app)
+
+    form, changed = _rewritten(mf, new_rows)
+    return Tightened(applications, form, changed, dict(skipped))
+
+
+def _rewritten(mf: MatrixForm, new_rows: dict[int, tuple[list[int], list[float], float, float]]
+               ) -> tuple[MatrixForm, int]:
+    """The arrays with rows replaced (zero coefficients dropped), and how many changed."""
+    A = mf.A.tocsr()
+    indptr, indices, data = [0], [], []
+    lower, upper = mf.row_lower.copy(), mf.row_upper.copy()
+    changed = 0
+    for i in range(A.shape[0]):
+        s, e = A.indptr[i], A.indptr[i + 1]
+        if i in new_rows:
+            cols, vals, lo, hi = new_rows[i]
+            keep = [(c, v) for c, v in zip(cols, vals, strict=True) if v != 0.0]
+            before = dict(zip(A.indices[s:e].tolist(), A.data[s:e].tolist(), strict=True))
+            if dict(keep) != before or lo != lower[i] or hi != upper[i]:
+                changed += 1
+            indices += [c for c, _ in keep]
+            data += [v for _, v in keep]
+            lower[i], upper[i] = lo, hi
+        else:
+            indices += A.indices[s:e].tolist()
+            data += A.data[s:e].tolist()
+        indptr.append(len(indices))
+    new_a = sp.csr_matrix((np.asarray(data, float), np.asarray(indices, np.int64),
+                           np.asarray(indptr, np.int64)), shape=A.shape)
+    return replace(mf, A=new_a, row_lower=lower, row_upper=upper), changed
+
+
+def root_lp_bound(form: MatrixForm) -> dict[str, Any]:
+    """The LP relaxation's optimum of a model's arrays (integrality dropped).
+
+    Returns
+    -------
+    dict
+        ``status`` (``optimal``, ``infeasible``, ``unbounded`` or ``error``), ``bound`` (the
+        optimum in the model's own sense, None unless optimal) and ``iterations``.
+    """
+    if form.Q is not None and form.Q.nnz:
+        raise ValueError("root_lp_bound: the model has a quadratic objective")
+    c, c0, _ = form.minimization()
+    A = form.A.tocsr()
+    lo, hi = form.row_lower, form.row_upper
+    eq = np.isfinite(lo) & np.isfinite(hi) & (lo == hi)
+    up = np.isfinite(hi) & ~eq
+    dn = np.isfinite(lo) & ~eq
+    A_ub = sp.vstack([A[up], -A[dn]]).tocsr()
+    b_ub = np.concatenate([hi[up], -lo[dn]])
+    res = linprog(c, A_ub=A_ub if A_ub.shape[0] else None, b_ub=b_ub if b_ub.size else None,
+                  A_eq=A[eq] if eq.any() else None, b_eq=lo[eq] if eq.any() else None,
+                  bounds=np.column_stack([form.col_lower, form.col_upper]), method="highs")
+    status = {0: "optimal", 2: "infeasible", 3: "unbounded"}.get(res.status, "error")
+    bound = None
+    if status == "optimal":
+        value = float(res.fun) + c0
+        bound = -value if form.maximize else value
+        if not math.isfinite(bound):
+            bound = None
+    return {"status": status, "bound": bound, "iterations": int(getattr(res, "nit", 0) or 0)}
