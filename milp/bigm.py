@@ -41,7 +41,13 @@ from .model import LinExpr, MatrixForm, Model
 from .rowstore import split_item_row
 from .rules import rule1, rule19
 
-__all__ = ["Tightened", "TightenedApplication", "root_lp_bound", "tighten_big_m"]
+__all__ = [
+    "Tightened",
+    "TightenedApplication",
+    "root_lp_bound",
+    "switched_function",
+    "tighten_big_m",
+]
 
 _TABLES = {"rule 1": rule1.TABLE, "rule 19a": rule19.TABLE_19A, "rule 19b": rule19.TABLE_19B}
 
@@ -131,6 +137,53 @@ def _range(e: LinExpr, lo: np.ndarray, hi: np.ndarray) -> tuple[float, float]:
     return float(low), float(high)
 
 
+def switched_function(
+    rule: str, meta: dict[str, Any], rows: list[tuple[dict[int, float], float]],
+    names: list[str],
+) -> LinExpr | None:
+    """The affine f(x) a rule application switches, read back from its rows.
+
+    Parameters
+    ----------
+    rule : str
+        The rule name the rows record (``meta["rule"]``).
+    meta : dict
+        The meta of the application's first row (``m``, ``M``, ``sources``, …).
+    rows : list of (coefficients, upper)
+        The application's rows in order: column → coefficient, and the row's upper side.
+    names : list of str
+        Column names by index (``meta["sources"]`` names f's columns).
+
+    Returns
+    -------
+    LinExpr or None
+        f(x) (for the conditional equality: d(x) = lhs − f(x)); None for a rule that switches
+        no affine function (one-hot, sum of regions) or rows that do not match the table.
+    """
+    index = {n: j for j, n in enumerate(names)}
+    src = [index[n] for n in meta.get("sources", {}) if n in index]
+    # (row, sign of f in it, where f's constant goes): the row of the table that holds f
+    # with its constant moved to the upper side, as rules/*.py write it.
+    reading = {"rule 1": 3, "rule 19a": 0, "rule 19b": 0, "rule 4": 1,
+               "conditional equality": 0}
+    if rule not in reading or meta.get("M") is None or len(rows) <= reading[rule]:
+        return None
+    coefficients, upper = rows[reading[rule]]
+    m, M = float(meta["m"]), float(meta["M"])
+    if rule == "rule 1":  # M·δ − z + f ≤ M
+        sign, constant = 1.0, M - upper
+    elif rule == "rule 19a":  # −f + (ε − m)·δ ≤ −m
+        sign, constant = -1.0, upper + m
+    elif rule == "rule 19b":  # f + (M + ε)·δ ≤ M
+        sign, constant = 1.0, M - upper
+    elif rule == "rule 4":  # z − f ≤ M̃ (row 2: z ≤ f + M̃)
+        sign, constant = -1.0, upper - float(meta.get("M_tilde", max(0.0, -m)))
+    else:  # d + M⁺·Σδ ≤ n·M⁺
+        n = sum(1 for j in coefficients if j not in set(src))
+        sign, constant = 1.0, float(meta.get("M_plus", max(0.0, M))) * n - upper
+    return LinExpr({j: sign * coefficients[j] for j in src if j in coefficients}, constant)
+
+
 def tighten_big_m(model: Model, *, int_tol: float = 1e-6, feas_tol: float = 1e-6) -> Tightened:
     """Probe every rule 1, 19a and 19b boolean and rewrite the rows with the tightest constants.
 
@@ -201,16 +254,11 @@ def tighten_big_m(model: Model, *, int_tol: float = 1e-6, feas_tol: float = 1e-6
         d = deltas[0]
         m, M = float(meta["m"]), float(meta["M"])
         eps = float(meta.get("eps", 0.0))
-        last = cols_of[-1]
-        if rule == "rule 1":  # r4: M·δ − z + f ≤ M, so f's terms and M − c = upper
-            f = LinExpr({j: last[j] for j in source_cols if j in last},
-                        M - float(mf.row_upper[idx[3]]))
-        elif rule == "rule 19a":  # −f + (ε − m)·δ ≤ −m: upper = −m + c
-            f = LinExpr({j: -last[j] for j in source_cols if j in last},
-                        float(mf.row_upper[idx[0]]) + m)
-        else:  # rule 19b: f + (M + ε)·δ ≤ M: upper = M − c
-            f = LinExpr({j: last[j] for j in source_cols if j in last},
-                        M - float(mf.row_upper[idx[0]]))
+        f = switched_function(rule, meta, [(c, float(mf.row_upper[i]))
+                                           for c, i in zip(cols_of, idx, strict=True)], names)
+        if f is None:
+            skipped[rule] += 1
+            continue
         app = TightenedApplication(stem, rule, names[d], m, M)
         off = probe(d, 0)
         if off is None:

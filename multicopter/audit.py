@@ -34,7 +34,7 @@ import numpy as np
 from tabulate import tabulate
 
 from milp import rules
-from milp.bigm import root_lp_bound, tighten_big_m
+from milp.bigm import root_lp_bound, switched_function, tighten_big_m
 from milp.bnb.options import BnbOptions
 from milp.stats import (
     LARGE_COEFFICIENT,
@@ -423,7 +423,92 @@ class Explainer:
         out["sources"] = {k: [_num(lo), _num(hi)] for k, (lo, hi) in
                           meta.get("sources", {}).items()}
         out["rule_application"] = rule_stem(r.label) if rule_stem(r.label) != r.label else None
+        out.update(self._switched(i))
         return out
+
+    def _switched(self, i: int) -> dict[str, Any]:
+        """f(x) of a rule row, the definitions of its constants and why it looks as it does."""
+        r = self.rows[i]
+        meta, rule = r.meta, r.meta.get("rule")
+        stem = rule_stem(r.label)
+        idx = self.stems.get(stem, [i])
+        app_rows = [self.rows[k] for k in idx]
+        f = switched_function(str(rule), meta, [(a.coefficients, a.upper) for a in app_rows],
+                              self.names)
+        if f is None:
+            return {"function": None, "definitions": [], "notes": []}
+        text = algebra(f.terms, self.names)
+        if f.constant != 0.0 or not f.terms:
+            c = f.constant
+            text = (_signed(c) if not f.terms
+                    else f"{text} {'−' if c < 0 else '+'} {_signed(abs(c))}")
+        what = "d(x) = lhs − f(x)" if rule == "conditional equality" else "f(x)"
+        short = what.split(" = ")[0]
+        piecewise = "nonlinear function approximation" in r.provenance
+        src = ", ".join(f"{k} ∈ [{_fmt(lo)}, {_fmt(hi)}]"
+                        for k, (lo, hi) in meta.get("sources", {}).items())
+        m, M = float(meta["m"]), float(meta["M"])
+        over = f"over the box of column bounds {src}" if src else "over no column (a constant)"
+        if meta.get("bounds_from") == "caller":
+            over = f"given by the builder (tighter than interval arithmetic over {src})"
+        defs = [f"m = min {short} = {_fmt(m)} and M = max {short} = {_fmt(M)}, {over}"]
+        notes: list[str] = []
+        if rule == "rule 4":
+            mt, mtt = float(meta["M_tilde"]), float(meta["m_tilde"])
+            defs += [f"M̃ = max(0, −m) = {_fmt(mt)}: how far f(x) can fall below 0, which "
+                     "rows 1–2 and the rows −z − M̃·δᵢ ≤ 0 allow when the product is off",
+                     f"m̃ = min(0, −M) = {_fmt(mtt)}: minus how far f(x) can rise above 0, "
+                     "for rows 3–4 and the rows z + m̃·δᵢ ≤ 0"]
+            if mt == 0.0 or mtt == 0.0:
+                same = self._coinciding(idx)
+                side = ("m ≥ 0, so M̃ = 0: row 1 (z + M̃·Σδᵢ ≤ f + n·M̃) reads z ≤ f(x), the "
+                        "same as row 2 (z ≤ f + M̃), and every row −z − M̃·δᵢ ≤ 0 reads z ≥ 0"
+                        if mt == 0.0 else
+                        "M ≤ 0, so m̃ = 0: row 3 reads −z ≤ −f(x), the same as row 4, and "
+                        "every row z + m̃·δᵢ ≤ 0 reads z ≤ 0")
+                notes.append(
+                    f"coinciding rows: {side}. The paper writes rule 4 for f of any sign, with "
+                    "the clamps at 0 keeping each row valid; with a bound at zero the δ terms "
+                    "vanish and the rows collapse into copies (kept as written, a presolve "
+                    "drops them)" + (f"; here: {'; '.join(same)}" if same else ""))
+        if rule == "conditional equality":
+            defs += [f"M⁺ = max(0, M) = {_fmt(float(meta['M_plus']))} and m⁻ = min(0, m) = "
+                     f"{_fmt(float(meta['m_minus']))}: the room d(x) needs when some δ is 0"]
+        if rule in ("rule 19a", "rule 19b"):
+            eps = float(meta.get("eps", 0.0))
+            defs.append(f"ε = {_fmt(eps)}: the margin that makes the implication strict")
+            bound, coef = (m, eps - m) if rule == "rule 19a" else (M, M + eps)
+            name = "ε − m" if rule == "rule 19a" else "M + ε"
+            if eps == 0.0 and piecewise:
+                at_one = "f(x) ≥ 0" if rule == "rule 19a" else "f(x) ≤ 0"
+                notes.append(
+                    f"ε = 0: at δ = 1 the row asks {at_one} (closed, not strict): a "
+                    "piecewise-linear approximation's regions are closed intervals that share "
+                    "their breakpoints, where both secants agree, so ε = 0 loses nothing and "
+                    "excludes no x (the paper's 'ε typically the machine precision' amounts to "
+                    "0 in floating point; see milp/rules/piecewise.py)")
+            if coef == 0.0:
+                notes.append(
+                    f"no δ term: δ's coefficient is {name} = {_fmt(coef)}, which vanishes as "
+                    f"{'m' if rule == 'rule 19a' else 'M'} = {_fmt(bound)} equals "
+                    f"{'ε' if rule == 'rule 19a' else '−ε'}; the row reads "
+                    f"{'f(x) ≥ 0' if rule == 'rule 19a' else 'f(x) ≤ 0'} at every δ, which the "
+                    "column bounds already imply: the implication is empty because f(x) is "
+                    + ("never below 0" if rule == "rule 19a" else "never above 0")
+                    + ((" (the first region starts at g(0))" if rule == "rule 19a" else
+                        " (the last region ends at g(x_max))") if piecewise else ""))
+        return {"function": {"algebra": text, "of": what, "constant": f.constant,
+                             "terms": {self.names[j]: a for j, a in sorted(f.terms.items())}},
+                "definitions": defs, "notes": notes}
+
+    def _coinciding(self, idx: list[int]) -> list[str]:
+        """Groups of identical rows (same coefficients and sides) among ``idx``."""
+        groups: dict[Any, list[str]] = defaultdict(list)
+        for k in idx:
+            r = self.rows[k]
+            key = (tuple(sorted(r.coefficients.items())), r.lower, r.upper)
+            groups[key].append(r.label.rsplit(".", 1)[-1])
+        return [" = ".join(v) for v in groups.values() if len(v) > 1]
 
     def rule_application(self, stem: str) -> dict[str, Any]:
         """The rows one rule application wrote (``eq35[p1m1b1]``)."""
@@ -525,6 +610,13 @@ def format_explanation(e: dict[str, Any], *, max_rows: int = 40) -> str:
             src = ", ".join(f"{k} ∈ [{_fmt(lo)}, {_fmt(hi)}]" for k, (lo, hi) in
                             e["sources"].items())
             out.append(f"  m and M from {e['bounds_from']} over: {src}")
+        if e.get("function"):
+            out.append(f"  {e['function']['of']} switched by the rule: "
+                       f"{e['function']['algebra']}")
+        for d in e.get("definitions", []):
+            out.append(f"  where {d}")
+        for n in e.get("notes", []):
+            out.append(f"  note: {n}")
         for t in e["terms"]:
             out.append(f"    {t['column']:<10} {_fmt(t['coefficient']):>14}   {t['description']}")
     elif kind in ("equation", "rule_application"):
