@@ -9,6 +9,7 @@ rule 1     r1 −M·δ + z ≤ 0,  r2 m·δ − z ≤ 0        bind at δ = 1: m
            r3 z ≤ f − m(1−δ), r4 z ≥ f − M(1−δ)    bind at δ = 0: m, M of f | δ = 0
 rule 19a   −f + (ε − m)·δ ≤ −m                     m matters at δ = 0 only
 rule 19b   f + (M + ε)·δ ≤ M                       M matters at δ = 0 only
+cond. eq.  d ≤ M⁺(n − Σδᵢ), d ≥ m⁻(n − Σδᵢ)         bind where some δᵢ = 0
 =========  =====================================  ==============================
 
 :func:`tighten_big_m` probes each such δ: it fixes δ = 1, then δ = 0, propagates the rows
@@ -16,9 +17,10 @@ rule 19b   f + (M + ε)·δ ≤ M                       M matters at δ = 0 only
 propagated box) and takes the bounds of f over the box that results. Every feasible point
 with that δ lies in it, so the constants stay valid; they are never looser than the paper's.
 The rows are written again through the rule's own table (:meth:`milp.rules.Table.rows_for`),
-rule 1 with (m₁, M₁) for rows 1–2 and (m₀, M₀) for rows 3–4. A probe that proves a value of
-δ impossible leaves that side's constants as they were. Rules 4 and the conditional equality
-are left as written.
+rule 1 with (m₁, M₁) for rows 1–2 and (m₀, M₀) for rows 3–4; the conditional equality with
+M⁺, m⁻ from the hull of the boxes with one δᵢ at 0 each. A probe that proves a value of δ
+impossible leaves that side's constants as they were. Rule 4 is left as written (its M̃ and
+m̃ serve rows that bind at both values of δ).
 
 :func:`root_lp_bound` solves the LP relaxation of a model's arrays (HiGHS through
 ``scipy.optimize.linprog``), for the comparison of the two.
@@ -28,6 +30,7 @@ from __future__ import annotations
 
 import math
 from collections import defaultdict
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -39,7 +42,7 @@ from .bnb.problem import build_problem
 from .bnb.propagate import Propagator
 from .model import LinExpr, MatrixForm, Model
 from .rowstore import split_item_row
-from .rules import rule1, rule19
+from .rules import conditional, rule1, rule19
 
 __all__ = [
     "Tightened",
@@ -49,7 +52,9 @@ __all__ = [
     "tighten_big_m",
 ]
 
-_TABLES = {"rule 1": rule1.TABLE, "rule 19a": rule19.TABLE_19A, "rule 19b": rule19.TABLE_19B}
+
+_TABLES = {"rule 1": rule1.TABLE, "rule 19a": rule19.TABLE_19A, "rule 19b": rule19.TABLE_19B,
+           "conditional equality": conditional.TABLE}
 
 
 @dataclass
@@ -61,16 +66,17 @@ class TightenedApplication:
     application : str
         The rule application's label (its rows are ``f"{application}.r1"`` …).
     rule : str
-        ``"rule 1"``, ``"rule 19a"`` or ``"rule 19b"``.
+        ``"rule 1"``, ``"rule 19a"``, ``"rule 19b"`` or ``"conditional equality"``.
     delta : str
-        The boolean column probed.
+        The boolean column probed (the conditional equality's: joined by ``" ∧ "``).
     m, M : float
         The constants as written (over the box of column bounds).
     m_on, M_on : float or None
         Bounds of f when δ = 1 (rule 1's rows 1–2); None where no row uses them or δ = 1 is
         impossible.
     m_off, M_off : float or None
-        Bounds of f when δ = 0 (rule 1's rows 3–4, rule 19a's m, rule 19b's M).
+        Bounds of f when δ = 0 (rule 1's rows 3–4, rule 19a's m, rule 19b's M; for the
+        conditional equality, of d(x) when some δᵢ = 0).
     impossible : list of int
         The values of δ the probe proved infeasible.
     """
@@ -92,6 +98,19 @@ class TightenedApplication:
         return max(abs(self.m), abs(self.M))
 
     @property
+    def key_constant(self) -> tuple[str, float, float | None]:
+        """The constant that decides the row's relaxation, as written and tightest: rule 1's
+        M of rows 1 (z ≤ M·δ), rule 19a's m, rule 19b's M, the conditional equality's M⁺."""
+        if self.rule == "rule 1":
+            return "M (δ = 1)", self.M, self.M_on
+        if self.rule == "rule 19a":
+            return "m (δ = 0)", self.m, self.m_off
+        if self.rule == "rule 19b":
+            return "M (δ = 0)", self.M, self.M_off
+        return ("M⁺", max(0.0, self.M),
+                None if self.M_off is None else max(0.0, self.M_off))
+
+    @property
     def tight_size(self) -> float:
         """The largest |constant| the tightened rows use."""
         used = [v for v in (self.m_on, self.M_on, self.m_off, self.M_off) if v is not None]
@@ -109,7 +128,7 @@ class Tightened:
     Attributes
     ----------
     applications : list of TightenedApplication
-        Every rule 1, 19a and 19b application, in row order.
+        Every rule 1, 19a, 19b and conditional-equality application, in row order.
     form : MatrixForm
         The model's arrays with those applications' rows rewritten (same rows, same order).
     changed_rows : int
@@ -138,8 +157,8 @@ def _range(e: LinExpr, lo: np.ndarray, hi: np.ndarray) -> tuple[float, float]:
 
 
 def switched_function(
-    rule: str, meta: dict[str, Any], rows: list[tuple[dict[int, float], float]],
-    names: list[str],
+    rule: str, meta: Mapping[str, Any], rows: Sequence[tuple[Mapping[int, float], float]],
+    column_index: Mapping[str, int],
 ) -> LinExpr | None:
     """The affine f(x) a rule application switches, read back from its rows.
 
@@ -151,8 +170,8 @@ def switched_function(
         The meta of the application's first row (``m``, ``M``, ``sources``, …).
     rows : list of (coefficients, upper)
         The application's rows in order: column → coefficient, and the row's upper side.
-    names : list of str
-        Column names by index (``meta["sources"]`` names f's columns).
+    column_index : mapping
+        Column name → index (``meta["sources"]`` names f's columns).
 
     Returns
     -------
@@ -160,8 +179,7 @@ def switched_function(
         f(x) (for the conditional equality: d(x) = lhs − f(x)); None for a rule that switches
         no affine function (one-hot, sum of regions) or rows that do not match the table.
     """
-    index = {n: j for j, n in enumerate(names)}
-    src = [index[n] for n in meta.get("sources", {}) if n in index]
+    src = [column_index[n] for n in meta.get("sources", {}) if n in column_index]
     # (row, sign of f in it, where f's constant goes): the row of the table that holds f
     # with its constant moved to the upper side, as rules/*.py write it.
     reading = {"rule 1": 3, "rule 19a": 0, "rule 19b": 0, "rule 4": 1,
@@ -179,13 +197,14 @@ def switched_function(
     elif rule == "rule 4":  # z − f ≤ M̃ (row 2: z ≤ f + M̃)
         sign, constant = -1.0, upper - float(meta.get("M_tilde", max(0.0, -m)))
     else:  # d + M⁺·Σδ ≤ n·M⁺
-        n = sum(1 for j in coefficients if j not in set(src))
+        n = sum(1 for j in coefficients if j not in src)
         sign, constant = 1.0, float(meta.get("M_plus", max(0.0, M))) * n - upper
     return LinExpr({j: sign * coefficients[j] for j in src if j in coefficients}, constant)
 
 
 def tighten_big_m(model: Model, *, int_tol: float = 1e-6, feas_tol: float = 1e-6) -> Tightened:
-    """Probe every rule 1, 19a and 19b boolean and rewrite the rows with the tightest constants.
+    """Probe the booleans of every rule 1, 19a, 19b and conditional equality and rewrite the
+    rows with the tightest constants.
 
     Parameters
     ----------
@@ -247,19 +266,42 @@ def tighten_big_m(model: Model, *, int_tol: float = 1e-6, feas_tol: float = 1e-6
                             A.data[A.indptr[i]:A.indptr[i + 1]].tolist(), strict=True))
                    for i in idx]
         others = set().union(*(set(c) for c in cols_of)) - source_cols
-        deltas = [j for j in others if binary[j]]
-        if len(deltas) != 1 or (rule == "rule 1" and (len(idx) != 4 or len(others) != 2)):
+        deltas = sorted(j for j in others if binary[j])
+        if not deltas:  # a δ coefficient of 0 (e.g. rule 19a with m = ε = 0): nothing to do
+            skipped[f"{rule} without a δ term"] += 1
+            continue
+        is_conditional = rule == "conditional equality"
+        if (len(deltas) != 1 and not is_conditional) or (
+                rule == "rule 1" and (len(idx) != 4 or len(others) != 2)):
             skipped[rule] += 1
             continue
         d = deltas[0]
         m, M = float(meta["m"]), float(meta["M"])
         eps = float(meta.get("eps", 0.0))
         f = switched_function(rule, meta, [(c, float(mf.row_upper[i]))
-                                           for c, i in zip(cols_of, idx, strict=True)], names)
+                                           for c, i in zip(cols_of, idx, strict=True)], index)
         if f is None:
             skipped[rule] += 1
             continue
-        app = TightenedApplication(stem, rule, names[d], m, M)
+        app = TightenedApplication(stem, rule, " ∧ ".join(names[j] for j in deltas), m, M)
+        if is_conditional:
+            # Rows 1-2 bind where some δᵢ = 0 (k = n − Σδᵢ ≥ 1): d's bounds over the boxes
+            # with one δᵢ at 0 each bound d there, and k ≥ 1 keeps d ≤ k·max(0, M₀).
+            boxes = [probe(j, 0) for j in deltas]
+            ranges = [_range(f, *b) for b in boxes if b is not None]
+            if ranges:
+                app.m_off = max(m, min(r[0] for r in ranges))
+                app.M_off = min(M, max(r[1] for r in ranges))
+            app.impossible = [0] if not ranges else []
+            written = conditional.TABLE.rows_for(
+                {"deltas": deltas}, {"d": f},
+                {"n": float(len(deltas)),
+                 "M_plus": max(0.0, M if app.M_off is None else app.M_off),
+                 "m_minus": min(0.0, m if app.m_off is None else app.m_off)})
+            for i, row in zip(idx, written, strict=True):
+                new_rows[i] = row
+            applications.append(app)
+            continue
         off = probe(d, 0)
         if off is None:
             app.impossible.append(0)

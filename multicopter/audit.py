@@ -434,7 +434,7 @@ class Explainer:
         idx = self.stems.get(stem, [i])
         app_rows = [self.rows[k] for k in idx]
         f = switched_function(str(rule), meta, [(a.coefficients, a.upper) for a in app_rows],
-                              self.names)
+                              self.col_index)
         if f is None:
             return {"function": None, "definitions": [], "notes": []}
         text = algebra(f.terms, self.names)
@@ -998,8 +998,8 @@ catalog designs that differ by less than 1e-4 of a quantity's range are a tie fo
 figure it reports; a trickle below that changes no printed digit and no pick."""
 
 
-def numerics(form: Formulation, *, int_tol: float | None = None,
-             tighten: bool = True) -> dict[str, Any]:
+def numerics(form: Formulation, *, int_tol: float | None = None, tighten: bool = True,
+             objectives: Sequence[str] | None = None) -> dict[str, Any]:
     """Coefficient ranges (overall, per equation, per Table 4 block), the coefficients outside
     [1e-5, 1e5], the rows with trickle flow and the paper's M against the tightest M.
 
@@ -1012,7 +1012,10 @@ def numerics(form: Formulation, *, int_tol: float | None = None,
         (:class:`milp.bnb.BnbOptions`).
     tighten : bool
         Probe every rule 1/19a/19b boolean for the tightest M (:func:`milp.bigm.tighten_big_m`)
-        and solve the root LP of both models for every objective of Table 1.
+        and solve the root LP of both models.
+    objectives : sequence of str, optional
+        The objectives of Table 1 to solve the root LPs for (default: all six; the rows do
+        not depend on the objective, only the cost vector does).
 
     Returns
     -------
@@ -1071,11 +1074,12 @@ def numerics(form: Formulation, *, int_tol: float | None = None,
                  "impossible": a.impossible} for a in tight.applications]
         per_rule: dict[str, dict[str, Any]] = {}
         for a in tight.applications:
+            key, written, tightest = a.key_constant
             s = per_rule.setdefault(a.rule, {"count": 0, "tightened": 0,
                                              "largest_written": 0.0, "largest_tightest": 0.0,
-                                             "shrink": []})
-            if a.size > 0:
-                s["shrink"].append(a.tight_size / a.size)
+                                             "key_constant": key, "shrink": []})
+            if a.M > a.m and tightest is not None:  # the share of f's range cut off
+                s["shrink"].append(abs(written - tightest) / (a.M - a.m))
             s["count"] += 1
             pairs = [(a.m, a.m_on), (a.M, a.M_on), (a.m, a.m_off), (a.M, a.M_off)]
             if any(t is not None and abs(t - w) > 1e-9 * max(1.0, abs(w)) for w, t in pairs):
@@ -1084,10 +1088,15 @@ def numerics(form: Formulation, *, int_tol: float | None = None,
             s["largest_tightest"] = max(s["largest_tightest"], a.tight_size)
         for s in per_rule.values():
             shrink = s.pop("shrink")
-            s["median_shrink"] = float(np.median(shrink)) if shrink else None
+            s["median_cut"] = float(np.median(shrink)) if shrink else None
+            s["largest_cut"] = float(np.max(shrink)) if shrink else None
         root = {}
         paper_form, tight_form = mf, tight.form
-        for objective, (col, sense, _) in OBJECTIVES.items():
+        for objective in OBJECTIVES if objectives is None else objectives:
+            if objective not in OBJECTIVES:
+                raise UserInputError(f"objective {objective!r}: choose from "
+                                     + ", ".join(OBJECTIVES))
+            col, sense, _ = OBJECTIVES[objective]
             c = np.zeros(mf.n)
             c[model.index(f"x{col}")] = 1.0
             maximize = sense == "maximize"
@@ -1158,10 +1167,12 @@ def format_numerics(nm: dict[str, Any], *, show_all: bool = False) -> str:
         out += ["", "The paper's M (over the box of column bounds) against the tightest M (f's "
                 "bounds with the boolean probed at 1 and at 0, rows propagated)",
                 tabulate([[k, v["count"], v["tightened"], _fmt(v["largest_written"]),
-                           _fmt(v["largest_tightest"]), _fmt(v["median_shrink"])]
+                           _fmt(v["largest_tightest"]), v["key_constant"],
+                           _fmt(v["median_cut"]), _fmt(v["largest_cut"])]
                           for k, v in bm["per_rule"].items()],
-                         headers=["rule", "applications", "tightened", "largest |M| written",
-                                  "largest |M| tightest", "median tightest/written"]),
+                         headers=["rule", "applications", "tightened", "largest |m|,|M| written",
+                                  "tightest", "key constant", "cut: median", "largest"]),
+                "  (cut: how far the key constant moves, as a share of f's range M − m)",
                 f"  rows rewritten: {bm['changed_rows']}; left as written: "
                 + (", ".join(f"{k} ×{v}" for k, v in bm["left_as_written"].items()) or "none"),
                 "", "Root LP bound under each",
