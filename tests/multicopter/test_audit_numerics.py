@@ -2,6 +2,7 @@
 against the model's own matrix."""
 
 import json
+import sys
 from collections import defaultdict
 
 import numpy as np
@@ -9,6 +10,7 @@ import pytest
 
 from multicopter.assumptions import paper_assumptions
 from multicopter.audit import Explainer, equation_key, format_numerics, numerics
+from multicopter.audit_plot import equation_runs, plot_pattern
 from multicopter.catalog import paper_catalog
 from multicopter.cli import main
 from multicopter.formulation import Spec, build
@@ -130,18 +132,34 @@ def test_paper_layout_numerics_has_outside_coefficients_in_eq60(form):
     assert {e["equation"] for e in outside if abs(e["value"]) > 1e5} == {"eq60"}
 
 
-def test_plot_writes_a_png(tmp_path, capsys):
+def test_plot_writes_a_png(compact, tmp_path):
     pytest.importorskip("matplotlib")
-    out = tmp_path / "pattern.png"
-    assert main(["audit", "--actuators", "4", "--layout", "compact", "--plot", str(out)]) == 0
+    out = plot_pattern(compact, tmp_path / "pattern.png")
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert "wrote the nonzero pattern" in capsys.readouterr().out
+
+
+def test_equation_runs_cover_the_rows_in_order(form):
+    labels = form.model.matrix().row_names
+    runs = equation_runs(labels)
+    assert runs[0][1] == 0 and runs[-1][2] == len(labels)
+    assert all(a[2] == b[1] and a[0] != b[0] for a, b in zip(runs, runs[1:]))
+    assert {k for k, *_ in runs} >= {"eq60", "eq35", "eq20"}
 
 
 def test_plot_checks_the_folder_first(tmp_path, capsys):
     code = main(["audit", "--actuators", "4", "--plot", str(tmp_path / "no" / "p.png")])
     assert code != 0
     assert "--plot" in capsys.readouterr().err
+    assert main(["audit", "--actuators", "4", "--plot", str(tmp_path / "p.gif")]) != 0
+    assert "unknown file extension" in capsys.readouterr().err
+
+
+def test_plot_without_matplotlib_says_so_in_one_line(tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "matplotlib.figure", None)  # import fails
+    assert main(["audit", "--actuators", "4", "--plot", str(tmp_path / "p.png")]) != 0
+    err = capsys.readouterr().err.strip()
+    assert "matplotlib" in err and len(err.splitlines()) == 1
+    assert not (tmp_path / "p.png").exists()
 
 
 def test_explain_rule_1_row(form):
@@ -166,3 +184,12 @@ def test_explain_rule_19a_row_without_delta(form):
     assert any(n.startswith("no δ term") for n in e["notes"])
     with_delta = Explainer(form).explain("eq60.lo5.r1")
     assert not any(n.startswith("no δ term") for n in with_delta["notes"])
+
+
+def test_cli_numerics_json_and_text(capsys):
+    assert main(["audit", "--actuators", "4", "--layout", "compact", "--numerics", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert set(out["numerics"]) >= {"ranges", "outside", "trickle", "big_m"}
+    assert main(["audit", "--actuators", "4", "--layout", "compact", "--numerics"]) == 0
+    text = capsys.readouterr().out
+    assert "Coefficient ranges" in text and "Root LP bound under each" in text
