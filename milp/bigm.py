@@ -48,6 +48,7 @@ __all__ = [
     "Tightened",
     "TightenedApplication",
     "root_lp_bound",
+    "switched_columns",
     "switched_function",
     "tighten_big_m",
 ]
@@ -200,6 +201,36 @@ def switched_function(
         n = sum(1 for j in coefficients if j not in src)
         sign, constant = 1.0, float(meta.get("M_plus", max(0.0, M))) * n - upper
     return LinExpr({j: sign * coefficients[j] for j in src if j in coefficients}, constant)
+
+
+def switched_columns(
+    rule: str, meta: Mapping[str, Any], rows: Sequence[Mapping[int, float]],
+    column_index: Mapping[str, int], binary: np.ndarray,
+) -> list[int]:
+    """The continuous columns of the quantity a rule application switches on and off.
+
+    Rule 1 and rule 4: the product column z (the one column of the rows that is neither
+    boolean nor in f); rules 19a/19b: the columns of f; the conditional equality: the columns
+    of d = lhs − f. Empty for a row no rule wrote or a rule without a switched quantity.
+
+    Parameters
+    ----------
+    rule, meta : str, mapping
+        ``meta["rule"]`` and the meta of the application's first row.
+    rows : sequence of mapping
+        Each row of the application: column → coefficient.
+    column_index : mapping
+        Column name → index.
+    binary : numpy.ndarray of bool
+        Which columns are binary.
+    """
+    src = {column_index[n] for n in meta.get("sources", {}) if n in column_index}
+    if rule in ("rule 1", "rule 4"):
+        cols = set().union(*(set(r) for r in rows)) - src
+        return sorted(j for j in cols if not binary[j])
+    if rule in ("rule 19a", "rule 19b", "conditional equality"):
+        return sorted(j for j in src if not binary[j])
+    return []
 
 
 def tighten_big_m(model: Model, *, int_tol: float = 1e-6, feas_tol: float = 1e-6) -> Tightened:

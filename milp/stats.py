@@ -30,6 +30,7 @@ rule is the same at any tolerance.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
@@ -423,7 +424,8 @@ class Trickle:
         return self.trickle / self.resolution
 
 
-def trickle_flow(form: Any, int_tol: float, resolution: np.ndarray) -> list[Trickle]:
+def trickle_flow(form: Any, int_tol: float, resolution: np.ndarray,
+                 switched: Mapping[int, Sequence[int]] | None = None) -> list[Trickle]:
     """For each row with an integer and a continuous column, its worst :class:`Trickle`.
 
     Parameters
@@ -436,6 +438,9 @@ def trickle_flow(form: Any, int_tol: float, resolution: np.ndarray) -> list[Tric
     resolution : numpy.ndarray
         Per column, the smallest difference of that quantity that matters (> 0; ``nan``
         or ``inf`` for a column not to be judged).
+    switched : mapping, optional
+        Row → the continuous columns the row switches (a big-M row's z, say): only those
+        rows are judged, and only on those columns. Default: every row, on every column.
 
     Returns
     -------
@@ -453,10 +458,12 @@ def trickle_flow(form: Any, int_tol: float, resolution: np.ndarray) -> list[Tric
     integer = form.integrality.astype(bool)
     A = form.A.tocsr()
     out: list[Trickle] = []
-    for i in range(A.shape[0]):
+    for i in (range(A.shape[0]) if switched is None else sorted(switched)):
         s, e = A.indptr[i], A.indptr[i + 1]
         cols, vals = A.indices[s:e], np.abs(A.data[s:e])
         keep = vals > 0
+        if switched is not None:
+            keep &= integer[cols] | np.isin(cols, np.asarray(switched[i], dtype=np.int64))
         cols, vals = cols[keep], vals[keep]
         ints = integer[cols]
         conts = ~ints & judged[cols]

@@ -34,7 +34,7 @@ import numpy as np
 from tabulate import tabulate
 
 from milp import rules
-from milp.bigm import root_lp_bound, switched_function, tighten_big_m
+from milp.bigm import root_lp_bound, switched_columns, switched_function, tighten_big_m
 from milp.bnb.options import BnbOptions
 from milp.stats import (
     LARGE_COEFFICIENT,
@@ -1057,7 +1057,20 @@ def numerics(form: Formulation, *, int_tol: float | None = None, tighten: bool =
     scale = np.maximum(np.abs(np.where(np.isfinite(mf.col_lower), mf.col_lower, 0.0)),
                        np.abs(np.where(np.isfinite(mf.col_upper), mf.col_upper, 0.0)))
     resolution = np.where(scale > 0, RELATIVE_RESOLUTION * scale, np.nan)
-    trickles = trickle_flow(mf, int_tol, resolution)
+    binary = mf.integrality.astype(bool) & (mf.col_lower >= 0) & (mf.col_upper <= 1)
+    stems: dict[str, list[int]] = defaultdict(list)
+    for i, r in enumerate(rows):
+        if r.meta.get("M") is not None:
+            stems[rule_stem(r.label)].append(i)
+    index = {n: j for j, n in enumerate(names)}
+    switched: dict[int, list[int]] = {}
+    for idx in stems.values():
+        meta = rows[idx[0]].meta
+        cols = switched_columns(str(meta.get("rule")), meta,
+                                [rows[i].coefficients for i in idx], index, binary)
+        for i in idx:
+            switched[i] = cols
+    trickles = trickle_flow(mf, int_tol, resolution, switched)
     trickle_rows = [{"row": rows[t.row].label, "equation": row_eq[t.row],
                      "rule": rows[t.row].meta.get("rule"),
                      "integer_column": names[t.integer_column], "column": names[t.column],
@@ -1151,9 +1164,10 @@ def format_numerics(nm: dict[str, Any], *, show_all: bool = False) -> str:
     if len(outside) > len(shown):
         out.append(f"  … and {len(outside) - len(shown)} more (--all or --json)")
     t = nm["trickle"]
-    out += ["", f"Trickle flow at int_tol = {_fmt(nm['int_tol'])}: a boolean off by int_tol "
-            "moves a continuous column by |a_δ|·int_tol/|a_x|; judged against "
-            f"{_fmt(t['relative_resolution'])} of the column's own scale (its largest |bound|)",
+    out += ["", f"Trickle flow at int_tol = {_fmt(nm['int_tol'])}: in each big-M row, a boolean "
+            "off by int_tol moves the quantity the row switches by |M|·int_tol/|a_x|; judged "
+            f"against {_fmt(t['relative_resolution'])} of the quantity's own scale (its "
+            "largest |bound|)",
             f"  rows judged: {t['rows']}; rows above the resolution: {len(t['flagged'])}"]
     worst = t["flagged"] if t["flagged"] else t["worst"][:5]
     if worst:

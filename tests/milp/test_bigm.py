@@ -92,6 +92,9 @@ def test_ranges_outside_and_trickle():
     assert [(tr.row, tr.integer_column, tr.column) for tr in t] == [(0, 1, 0), (1, 1, 0)]
     assert t[0].trickle == pytest.approx(2.0) and t[0].ratio == pytest.approx(2.0)
     assert t[1].trickle == pytest.approx(1 / 3)
+    # Judged only where told, on the columns told: row "small" alone.
+    only = trickle_flow(mf, 1e-6, np.array([1.0, np.nan]), {1: [0]})
+    assert [(tr.row, tr.column) for tr in only] == [(1, 0)]
     with pytest.raises(ValueError, match="one resolution per column"):
         trickle_flow(mf, 1e-6, np.ones(3))
 

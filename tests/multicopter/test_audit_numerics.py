@@ -95,8 +95,11 @@ def test_trickle_is_the_rows_own_numbers(compact, nm):
     mf = form.model.matrix()
     A = mf.A.tocsr()
     index = {label: i for i, label in enumerate(mf.row_names)}
+    big_m_rows = sum(1 for r in compact.model.rows() if r.meta.get("M") is not None)
+    assert 0 < nm["trickle"]["rows"] <= big_m_rows  # the big-M rows with a δ term
     for t in nm["trickle"]["worst"][:5]:
         i = index[t["row"]]
+        assert t["rule"] is not None  # big-M rows only
         a_int = abs(A[i, form.model.index(t["integer_column"])])
         a_x = abs(A[i, form.model.index(t["column"])])
         assert t["trickle"] == pytest.approx(a_int * nm["int_tol"] / a_x)
@@ -142,7 +145,7 @@ def test_equation_runs_cover_the_rows_in_order(form):
     labels = form.model.matrix().row_names
     runs = equation_runs(labels)
     assert runs[0][1] == 0 and runs[-1][2] == len(labels)
-    assert all(a[2] == b[1] and a[0] != b[0] for a, b in zip(runs, runs[1:]))
+    assert all(a[2] == b[1] and a[0] != b[0] for a, b in zip(runs, runs[1:], strict=False))
     assert {k for k, *_ in runs} >= {"eq60", "eq35", "eq20"}
 
 
