@@ -487,6 +487,13 @@ class Explainer:
                     "their breakpoints, where both secants agree, so ε = 0 loses nothing and "
                     "excludes no x (the paper's 'ε typically the machine precision' amounts to "
                     "0 in floating point; see milp/rules/piecewise.py)")
+            never = (m > eps) if rule == "rule 19a" else (M < -eps)
+            if never:
+                notes.append(
+                    f"this row never binds: {'m' if rule == 'rule 19a' else 'M'} = {_fmt(bound)} "
+                    f"already keeps f(x) {'above ε' if rule == 'rule 19a' else 'below −ε'} over "
+                    "the box, so [f(x) " + ("≤" if rule == "rule 19a" else "≥")
+                    + " 0] never happens and δ is left free")
             if coef == 0.0:
                 notes.append(
                     f"no δ term: δ's coefficient is {name} = {_fmt(coef)}, which vanishes as "

@@ -101,7 +101,8 @@ def plot_pattern(form: Formulation, path: str | Path) -> Path:
             small_run.append(key)
     ax.set_xticks([])
     ax.set_yticks([])
-    ax.set_xlabel(f"{n} columns in Table 4's blocks (green lines)", fontsize=8)
+    whose = "Table 4's blocks" if layout.name == "paper" else f"the {layout.name} layout's blocks"
+    ax.set_xlabel(f"{n} columns in {whose} (green lines)", fontsize=8)
     ax.set_ylabel(f"{m} rows by equation (orange lines)", fontsize=8, labelpad=60)
     ax.legend(loc="lower left", fontsize=7, markerscale=4)
     fig.suptitle(
