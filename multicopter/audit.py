@@ -1058,8 +1058,9 @@ def numerics(form: Formulation, *, int_tol: float | None = None, tighten: bool =
                          **r.to_json()})
 
     outside = [{"row": rows[o.row].label, "equation": row_eq[o.row],
-                "column": names[o.column], "block": block_of.get(o.column),
-                "value": o.value} for o in coefficients_outside(mf)]
+                "rule": rows[o.row].meta.get("rule"), "column": names[o.column],
+                "block": block_of.get(o.column), "value": o.value}
+               for o in coefficients_outside(mf)]
 
     scale = np.maximum(np.abs(np.where(np.isfinite(mf.col_lower), mf.col_lower, 0.0)),
                        np.abs(np.where(np.isfinite(mf.col_upper), mf.col_upper, 0.0)))
@@ -1127,8 +1128,11 @@ def numerics(form: Formulation, *, int_tol: float | None = None, tighten: bool =
                 "tightest_M": root_lp_bound(dataclasses.replace(tight_form, c=c, c0=0.0,
                                                                 Q=None, maximize=maximize)),
             }
+        tight_ranges = coefficient_ranges(tight.form).to_json()
         big_m = {"applications": apps, "per_rule": per_rule, "changed_rows": tight.changed_rows,
-                 "left_as_written": tight.skipped, "root_lp": root}
+                 "left_as_written": tight.skipped, "root_lp": root,
+                 "tightest_ranges": tight_ranges,
+                 "tightest_outside": len(coefficients_outside(tight.form))}
 
     return {
         "int_tol": int_tol,
@@ -1166,8 +1170,8 @@ def format_numerics(nm: dict[str, Any], *, show_all: bool = False) -> str:
     outside = nm["outside"]
     out += ["", f"Coefficients outside [{_fmt(lo_lim)}, {_fmt(hi_lim)}]: {len(outside)}"]
     shown = outside if show_all else outside[:15]
-    out += [f"  {e['row']:<26} ({e['equation']}) {_fmt(e['value'])}·{e['column']}"
-            for e in shown]
+    out += [f"  {e['row']:<26} ({e['equation']}, {e['rule'] or 'row as written'}) "
+            f"{_fmt(e['value'])}·{e['column']}" for e in shown]
     if len(outside) > len(shown):
         out.append(f"  … and {len(outside) - len(shown)} more (--all or --json)")
     t = nm["trickle"]
@@ -1185,6 +1189,7 @@ def format_numerics(nm: dict[str, Any], *, show_all: bool = False) -> str:
                 for w in worst[:15]]
     bm = nm["big_m"]
     if bm is not None:
+        tight_matrix = bm["tightest_ranges"]["matrix"]
         out += ["", "The paper's M (over the box of column bounds) against the tightest M (f's "
                 "bounds with the boolean probed at 1 and at 0, rows propagated)",
                 tabulate([[k, v["count"], v["tightened"], _fmt(v["largest_written"]),
@@ -1196,6 +1201,10 @@ def format_numerics(nm: dict[str, Any], *, show_all: bool = False) -> str:
                 "  (cut: how far the key constant moves, as a share of f's range M − m)",
                 f"  rows rewritten: {bm['changed_rows']}; left as written: "
                 + (", ".join(f"{k} ×{v}" for k, v in bm["left_as_written"].items()) or "none"),
+                f"  with the tightest M: |a_ij| in [{_fmt(tight_matrix['min_abs'])}, "
+                f"{_fmt(tight_matrix['max_abs'])}], "
+                f"{bm['tightest_outside']} coefficients outside [{_fmt(lo_lim)}, {_fmt(hi_lim)}] "
+                f"(as written: {len(outside)})",
                 "", "Root LP bound under each",
                 tabulate([[k, r["column"], r["sense"], _fmt(r["paper_M"]["bound"]),
                            _fmt(r["tightest_M"]["bound"]), r["paper_M"]["iterations"],

@@ -43,7 +43,8 @@ def test_keys(nm):
     assert set(nm["ranges"]) == {"overall", "by_equation", "by_block"}
     for part in ("matrix", "rhs", "bounds", "objective"):
         assert set(nm["ranges"]["overall"][part]) == {"count", "min_abs", "max_abs", "ratio"}
-    assert set(nm["big_m"]) >= {"applications", "per_rule", "root_lp", "changed_rows"}
+    assert set(nm["big_m"]) >= {"applications", "per_rule", "root_lp", "changed_rows",
+                                "tightest_ranges", "tightest_outside"}
     assert set(nm["big_m"]["root_lp"]["flight-time"]) == {"column", "sense", "paper_M",
                                                           "tightest_M"}
     json.dumps(nm)  # JSON-ready
