@@ -36,6 +36,11 @@ def nm(compact):
     return numerics(compact)
 
 
+@pytest.fixture(scope="module")
+def paper_nm(form):
+    return numerics(form, tighten=False)  # no probing: the ranges and flags only
+
+
 def test_keys(nm):
     assert set(nm) == {"int_tol", "coefficient_limits", "ranges", "outside", "trickle",
                        "big_m"}
@@ -51,8 +56,9 @@ def test_keys(nm):
     assert "Coefficient ranges" in format_numerics(nm)
 
 
-def test_ranges_per_equation_and_block_recomputed_from_A(compact, nm):
-    form = compact
+@pytest.mark.parametrize("which", ["paper", "compact"])
+def test_ranges_per_equation_and_block_recomputed_from_A(which, form, compact, nm, paper_nm):
+    form, nm = (form, paper_nm) if which == "paper" else (compact, nm)
     mf = form.model.matrix()
     A = mf.A.tocsr()
     rows_of = defaultdict(list)
@@ -77,13 +83,13 @@ def test_ranges_per_equation_and_block_recomputed_from_A(compact, nm):
     assert nm["ranges"]["overall"]["matrix"]["max_abs"] == overall.max()
 
 
-def test_flagged_coefficients_are_outside_and_all_are_listed(compact, nm):
-    form = compact
+def test_flagged_coefficients_are_outside_and_all_are_listed(form, paper_nm):
+    nm = paper_nm
     mf = form.model.matrix()
     A = mf.A.tocsr()
     lo, hi = nm["coefficient_limits"]
     mag = np.abs(A.data)
-    assert len(nm["outside"]) == int(((mag > 0) & ((mag < lo) | (mag > hi))).sum())
+    assert len(nm["outside"]) == int(((mag > 0) & ((mag < lo) | (mag > hi))).sum()) > 0
     index = {label: i for i, label in enumerate(mf.row_names)}
     for e in nm["outside"]:
         a = A[index[e["row"]], form.model.index(e["column"])]
@@ -128,12 +134,11 @@ def test_tightest_M_is_never_looser_and_its_root_bound_not_weaker(nm):
     assert raised >= 1  # the compact layout's power and inertia bounds leave 0
 
 
-def test_paper_layout_numerics_has_outside_coefficients_in_eq60(form):
-    nm = numerics(form, tighten=False)
-    assert nm["big_m"] is None
-    outside = nm["outside"]
-    assert outside and all(abs(e["value"]) > 1e5 or abs(e["value"]) < 1e-5 for e in outside)
-    assert {e["equation"] for e in outside if abs(e["value"]) > 1e5} == {"eq60"}
+def test_paper_layout_coefficients_above_1e5_are_eq60_region_booleans(form, paper_nm):
+    assert paper_nm["big_m"] is None
+    big = [e for e in paper_nm["outside"] if abs(e["value"]) > 1e5]
+    assert big and {e["equation"] for e in big} == {"eq60"}
+    assert {e["block"] for e in big} == {"n3_regions"}
 
 
 def test_plot_writes_a_png(compact, tmp_path):
