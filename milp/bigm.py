@@ -95,8 +95,27 @@ class TightenedApplication:
 
     @property
     def size(self) -> float:
-        """max(|m|, |M|) as written."""
-        return max(abs(self.m), abs(self.M))
+        """The largest |constant| the rows as written use: max(|m|, |M|) for rule 1, |m| for
+        rule 19a, |M| for rule 19b, max(M⁺, −m⁻) for the conditional equality."""
+        return self._largest(self.m, self.M, self.m, self.M)
+
+    @property
+    def tight_size(self) -> float:
+        """The largest |constant| the tightened rows use (as :attr:`size`)."""
+        def pick(tight: float | None, written: float) -> float:
+            return written if tight is None else tight
+
+        return self._largest(pick(self.m_on, self.m), pick(self.M_on, self.M),
+                             pick(self.m_off, self.m), pick(self.M_off, self.M))
+
+    def _largest(self, m_on: float, M_on: float, m_off: float, M_off: float) -> float:
+        if self.rule == "rule 19a":
+            return abs(m_off)
+        if self.rule == "rule 19b":
+            return abs(M_off)
+        if self.rule == "conditional equality":
+            return max(max(0.0, M_off), -min(0.0, m_off))
+        return max(abs(m_on), abs(M_on), abs(m_off), abs(M_off))
 
     @property
     def key_constant(self) -> tuple[str, float, float | None]:
@@ -110,16 +129,6 @@ class TightenedApplication:
             return "M (δ = 0)", self.M, self.M_off
         return ("M⁺", max(0.0, self.M),
                 None if self.M_off is None else max(0.0, self.M_off))
-
-    @property
-    def tight_size(self) -> float:
-        """The largest |constant| the tightened rows use."""
-        used = [v for v in (self.m_on, self.M_on, self.m_off, self.M_off) if v is not None]
-        if self.rule == "rule 19a":
-            used += [self.M]  # recorded, not used by the row
-        if self.rule == "rule 19b":
-            used += [self.m]
-        return max((abs(v) for v in used), default=self.size)
 
 
 @dataclass

@@ -1196,7 +1196,7 @@ def format_numerics(nm: dict[str, Any], *, show_all: bool = False) -> str:
                            _fmt(v["largest_tightest"]), v["key_constant"],
                            _fmt(v["median_cut"]), _fmt(v["largest_cut"])]
                           for k, v in bm["per_rule"].items()],
-                         headers=["rule", "applications", "tightened", "largest |m|,|M| written",
+                         headers=["rule", "applications", "tightened", "largest constant used",
                                   "tightest", "key constant", "cut: median", "largest"]),
                 "  (cut: how far the key constant moves, as a share of f's range M − m)",
                 f"  rows rewritten: {bm['changed_rows']}; left as written: "
