@@ -22,6 +22,7 @@ turn them into text.
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import math
 import re
@@ -33,10 +34,19 @@ import numpy as np
 from tabulate import tabulate
 
 from milp import rules
-from milp.stats import matrix_stats
+from milp.bigm import root_lp_bound, switched_columns, switched_function, tighten_big_m
+from milp.bnb.options import BnbOptions
+from milp.stats import (
+    LARGE_COEFFICIENT,
+    SMALL_COEFFICIENT,
+    coefficient_ranges,
+    coefficients_outside,
+    matrix_stats,
+    trickle_flow,
+)
 
 from .errors import UserInputError
-from .formulation import Formulation, Spec, build
+from .formulation import OBJECTIVES, Formulation, Spec, build
 from .layout import LAYOUTS, SCALAR_DESCRIPTIONS, equation_ranges
 
 # ----------------------------------------------------------------------------
@@ -413,7 +423,99 @@ class Explainer:
         out["sources"] = {k: [_num(lo), _num(hi)] for k, (lo, hi) in
                           meta.get("sources", {}).items()}
         out["rule_application"] = rule_stem(r.label) if rule_stem(r.label) != r.label else None
+        out.update(self._switched(i))
         return out
+
+    def _switched(self, i: int) -> dict[str, Any]:
+        """f(x) of a rule row, the definitions of its constants and why it looks as it does."""
+        r = self.rows[i]
+        meta, rule = r.meta, r.meta.get("rule")
+        stem = rule_stem(r.label)
+        idx = self.stems.get(stem, [i])
+        app_rows = [self.rows[k] for k in idx]
+        f = switched_function(str(rule), meta, [(a.coefficients, a.upper) for a in app_rows],
+                              self.col_index)
+        if f is None:
+            return {"function": None, "definitions": [], "notes": []}
+        text = algebra(f.terms, self.names)
+        if f.constant != 0.0 or not f.terms:
+            c = f.constant
+            text = (_signed(c) if not f.terms
+                    else f"{text} {'−' if c < 0 else '+'} {_signed(abs(c))}")
+        what = "d(x) = lhs − f(x)" if rule == "conditional equality" else "f(x)"
+        short = what.split(" = ")[0]
+        piecewise = "nonlinear function approximation" in r.provenance
+        src = ", ".join(f"{k} ∈ [{_fmt(lo)}, {_fmt(hi)}]"
+                        for k, (lo, hi) in meta.get("sources", {}).items())
+        m, M = float(meta["m"]), float(meta["M"])
+        over = f"over the box of column bounds {src}" if src else "over no column (a constant)"
+        if meta.get("bounds_from") == "caller":
+            over = f"given by the builder (tighter than interval arithmetic over {src})"
+        defs = [f"m = min {short} = {_fmt(m)} and M = max {short} = {_fmt(M)}, {over}"]
+        notes: list[str] = []
+        if rule == "rule 4":
+            mt, mtt = float(meta["M_tilde"]), float(meta["m_tilde"])
+            defs += [f"M̃ = max(0, −m) = {_fmt(mt)}: how far f(x) can fall below 0, which "
+                     "rows 1–2 and the rows −z − M̃·δᵢ ≤ 0 allow when the product is off",
+                     f"m̃ = min(0, −M) = {_fmt(mtt)}: minus how far f(x) can rise above 0, "
+                     "for rows 3–4 and the rows z + m̃·δᵢ ≤ 0"]
+            if mt == 0.0 or mtt == 0.0:
+                same = self._coinciding(idx)
+                side = ("m ≥ 0, so M̃ = 0: row 1 (z + M̃·Σδᵢ ≤ f + n·M̃) reads z ≤ f(x), the "
+                        "same as row 2 (z ≤ f + M̃), and every row −z − M̃·δᵢ ≤ 0 reads z ≥ 0"
+                        if mt == 0.0 else
+                        "M ≤ 0, so m̃ = 0: row 3 reads −z ≤ −f(x), the same as row 4, and "
+                        "every row z + m̃·δᵢ ≤ 0 reads z ≤ 0")
+                notes.append(
+                    f"coinciding rows: {side}. The paper writes rule 4 for f of any sign, with "
+                    "the clamps at 0 keeping each row valid; with a bound at zero the δ terms "
+                    "vanish and the rows collapse into copies (kept as written, a presolve "
+                    "drops them)" + (f"; here: {'; '.join(same)}" if same else ""))
+        if rule == "conditional equality":
+            defs += [f"M⁺ = max(0, M) = {_fmt(float(meta['M_plus']))} and m⁻ = min(0, m) = "
+                     f"{_fmt(float(meta['m_minus']))}: the room d(x) needs when some δ is 0"]
+        if rule in ("rule 19a", "rule 19b"):
+            eps = float(meta.get("eps", 0.0))
+            defs.append(f"ε = {_fmt(eps)}: the margin that makes the implication strict")
+            bound, coef = (m, eps - m) if rule == "rule 19a" else (M, M + eps)
+            name = "ε − m" if rule == "rule 19a" else "M + ε"
+            if eps == 0.0 and piecewise:
+                at_one = "f(x) ≥ 0" if rule == "rule 19a" else "f(x) ≤ 0"
+                notes.append(
+                    f"ε = 0: at δ = 1 the row asks {at_one} (closed, not strict): a "
+                    "piecewise-linear approximation's regions are closed intervals that share "
+                    "their breakpoints, where both secants agree, so ε = 0 loses nothing and "
+                    "excludes no x (the paper's 'ε typically the machine precision' amounts to "
+                    "0 in floating point; see milp/rules/piecewise.py)")
+            never = (m > eps) if rule == "rule 19a" else (M < -eps)
+            if never:
+                notes.append(
+                    f"this row never binds: {'m' if rule == 'rule 19a' else 'M'} = {_fmt(bound)} "
+                    f"already keeps f(x) {'above ε' if rule == 'rule 19a' else 'below −ε'} over "
+                    "the box, so [f(x) " + ("≤" if rule == "rule 19a" else "≥")
+                    + " 0] never happens and δ is left free")
+            if coef == 0.0:
+                notes.append(
+                    f"no δ term: δ's coefficient is {name} = {_fmt(coef)}, which vanishes as "
+                    f"{'m' if rule == 'rule 19a' else 'M'} = {_fmt(bound)} equals "
+                    f"{'ε' if rule == 'rule 19a' else '−ε'}; the row reads "
+                    f"{'f(x) ≥ 0' if rule == 'rule 19a' else 'f(x) ≤ 0'} at every δ, which the "
+                    "column bounds already imply: the implication is empty because f(x) is "
+                    + ("never below 0" if rule == "rule 19a" else "never above 0")
+                    + ((" (the first region starts at g(0))" if rule == "rule 19a" else
+                        " (the last region ends at g(x_max))") if piecewise else ""))
+        return {"function": {"algebra": text, "of": what, "constant": f.constant,
+                             "terms": {self.names[j]: a for j, a in sorted(f.terms.items())}},
+                "definitions": defs, "notes": notes}
+
+    def _coinciding(self, idx: list[int]) -> list[str]:
+        """Groups of identical rows (same coefficients and sides) among ``idx``."""
+        groups: dict[Any, list[str]] = defaultdict(list)
+        for k in idx:
+            r = self.rows[k]
+            key = (tuple(sorted(r.coefficients.items())), r.lower, r.upper)
+            groups[key].append(r.label.rsplit(".", 1)[-1])
+        return [" = ".join(v) for v in groups.values() if len(v) > 1]
 
     def rule_application(self, stem: str) -> dict[str, Any]:
         """The rows one rule application wrote (``eq35[p1m1b1]``)."""
@@ -515,6 +617,13 @@ def format_explanation(e: dict[str, Any], *, max_rows: int = 40) -> str:
             src = ", ".join(f"{k} ∈ [{_fmt(lo)}, {_fmt(hi)}]" for k, (lo, hi) in
                             e["sources"].items())
             out.append(f"  m and M from {e['bounds_from']} over: {src}")
+        if e.get("function"):
+            out.append(f"  {e['function']['of']} switched by the rule: "
+                       f"{e['function']['algebra']}")
+        for d in e.get("definitions", []):
+            out.append(f"  where {d}")
+        for n in e.get("notes", []):
+            out.append(f"  note: {n}")
         for t in e["terms"]:
             out.append(f"    {t['column']:<10} {_fmt(t['coefficient']):>14}   {t['description']}")
     elif kind in ("equation", "rule_application"):
@@ -778,8 +887,6 @@ def audit(
 
 
 def _replace(spec: Spec, layout: str) -> Spec:
-    import dataclasses
-
     return dataclasses.replace(spec, layout=layout)
 
 
@@ -884,3 +991,224 @@ def format_audit(a: dict[str, Any], *, show_all: bool = False) -> str:
     ]
     return "\n".join(out)
 
+
+
+# ----------------------------------------------------------------------------
+# Numerics: coefficient ranges, out-of-range coefficients, trickle flow, tightest M
+# ----------------------------------------------------------------------------
+
+RELATIVE_RESOLUTION = 1e-4
+"""The share of a quantity's own scale (its largest |bound|) that the model must resolve.
+
+The paper prints its results to three or four significant digits (Tables 8–10), and two
+catalog designs that differ by less than 1e-4 of a quantity's range are a tie for every
+figure it reports; a trickle below that changes no printed digit and no pick."""
+
+
+def numerics(form: Formulation, *, int_tol: float | None = None, tighten: bool = True,
+             objectives: Sequence[str] | None = None) -> dict[str, Any]:
+    """Coefficient ranges (overall, per equation, per Table 4 block), the coefficients outside
+    [1e-5, 1e5], the rows with trickle flow and the paper's M against the tightest M.
+
+    Parameters
+    ----------
+    form : Formulation
+        The assembled model.
+    int_tol : float, optional
+        The integrality tolerance to judge trickle flow by; default the branch-and-bound's
+        (:class:`milp.bnb.BnbOptions`).
+    tighten : bool
+        Probe every rule 1/19a/19b boolean for the tightest M (:func:`milp.bigm.tighten_big_m`)
+        and solve the root LP of both models.
+    objectives : sequence of str, optional
+        The objectives of Table 1 to solve the root LPs for (default: all six; the rows do
+        not depend on the objective, only the cost vector does).
+
+    Returns
+    -------
+    dict
+        ``int_tol``, ``coefficient_limits``, ``ranges`` (``overall``, ``by_equation``,
+        ``by_block``), ``outside``, ``trickle`` and ``big_m`` (see ``reference/NUMERICS.md``).
+    """
+    defaults = BnbOptions()
+    int_tol = defaults.int_tol if int_tol is None else float(int_tol)
+    model, layout = form.model, form.layout
+    mf = model.matrix()
+    rows = model.rows()
+    names = mf.col_names
+    row_eq = [equation_key(r.label) for r in rows]
+    block_of: dict[int, str] = {}
+    for b in layout.blocks.values():
+        for n in b.names():
+            block_of[model.index(n)] = b.key
+
+    by_eq_rows: dict[str, list[int]] = defaultdict(list)
+    for i, key in enumerate(row_eq):
+        by_eq_rows[key].append(i)
+    by_equation = []
+    for key, idx in by_eq_rows.items():
+        r = coefficient_ranges(mf, rows=np.asarray(idx))
+        by_equation.append({"key": key, "cites": row_equations(rows[idx[0]]),
+                            "rows": len(idx), **r.to_json()})
+    by_block = []
+    for b in layout.blocks.values():
+        cols = np.asarray([model.index(n) for n in b.names()])
+        r = coefficient_ranges(mf, columns=cols)
+        by_block.append({"key": b.key, "symbol": b.symbol, "description": b.description,
+                         **r.to_json()})
+
+    outside = [{"row": rows[o.row].label, "equation": row_eq[o.row],
+                "rule": rows[o.row].meta.get("rule"), "column": names[o.column],
+                "block": block_of.get(o.column), "value": o.value}
+               for o in coefficients_outside(mf)]
+
+    scale = np.maximum(np.abs(np.where(np.isfinite(mf.col_lower), mf.col_lower, 0.0)),
+                       np.abs(np.where(np.isfinite(mf.col_upper), mf.col_upper, 0.0)))
+    resolution = np.where(scale > 0, RELATIVE_RESOLUTION * scale, np.nan)
+    binary = mf.integrality.astype(bool) & (mf.col_lower >= 0) & (mf.col_upper <= 1)
+    stems: dict[str, list[int]] = defaultdict(list)
+    for i, r in enumerate(rows):
+        if r.meta.get("M") is not None:
+            stems[rule_stem(r.label)].append(i)
+    index = {n: j for j, n in enumerate(names)}
+    switched: dict[int, list[int]] = {}
+    for idx in stems.values():
+        meta = rows[idx[0]].meta
+        cols = switched_columns(str(meta.get("rule")), meta,
+                                [rows[i].coefficients for i in idx], index, binary)
+        for i in idx:
+            switched[i] = cols
+    trickles = trickle_flow(mf, int_tol, resolution, switched)
+    trickle_rows = [{"row": rows[t.row].label, "equation": row_eq[t.row],
+                     "rule": rows[t.row].meta.get("rule"),
+                     "integer_column": names[t.integer_column], "column": names[t.column],
+                     "trickle": t.trickle, "resolution": t.resolution, "ratio": t.ratio}
+                    for t in trickles]
+    flagged = [t for t in trickle_rows if t["ratio"] > 1.0]
+
+    big_m: dict[str, Any] | None = None
+    if tighten:
+        tight = tighten_big_m(model, int_tol=int_tol, feas_tol=defaults.feas_tol)
+        apps = [{"application": a.application, "rule": a.rule, "equation":
+                 equation_key(a.application), "delta": a.delta, "m": a.m, "M": a.M,
+                 "m_on": a.m_on, "M_on": a.M_on, "m_off": a.m_off, "M_off": a.M_off,
+                 "impossible": a.impossible} for a in tight.applications]
+        per_rule: dict[str, dict[str, Any]] = {}
+        for a in tight.applications:
+            key, written, tightest = a.key_constant
+            s = per_rule.setdefault(a.rule, {"count": 0, "tightened": 0,
+                                             "largest_written": 0.0, "largest_tightest": 0.0,
+                                             "key_constant": key, "shrink": []})
+            if a.M > a.m and tightest is not None:  # the share of f's range cut off
+                s["shrink"].append(abs(written - tightest) / (a.M - a.m))
+            s["count"] += 1
+            pairs = [(a.m, a.m_on), (a.M, a.M_on), (a.m, a.m_off), (a.M, a.M_off)]
+            if any(t is not None and abs(t - w) > 1e-9 * max(1.0, abs(w)) for w, t in pairs):
+                s["tightened"] += 1
+            s["largest_written"] = max(s["largest_written"], a.size)
+            s["largest_tightest"] = max(s["largest_tightest"], a.tight_size)
+        for s in per_rule.values():
+            shrink = s.pop("shrink")
+            s["median_cut"] = float(np.median(shrink)) if shrink else None
+            s["largest_cut"] = float(np.max(shrink)) if shrink else None
+        root = {}
+        paper_form, tight_form = mf, tight.form
+        for objective in OBJECTIVES if objectives is None else objectives:
+            if objective not in OBJECTIVES:
+                raise UserInputError(f"objective {objective!r}: choose from "
+                                     + ", ".join(OBJECTIVES))
+            col, sense, _ = OBJECTIVES[objective]
+            c = np.zeros(mf.n)
+            c[model.index(f"x{col}")] = 1.0
+            maximize = sense == "maximize"
+            root[objective] = {
+                "column": f"x{col}", "sense": sense,
+                "paper_M": root_lp_bound(dataclasses.replace(paper_form, c=c, c0=0.0, Q=None,
+                                                             maximize=maximize)),
+                "tightest_M": root_lp_bound(dataclasses.replace(tight_form, c=c, c0=0.0,
+                                                                Q=None, maximize=maximize)),
+            }
+        tight_ranges = coefficient_ranges(tight.form).to_json()
+        big_m = {"applications": apps, "per_rule": per_rule, "changed_rows": tight.changed_rows,
+                 "left_as_written": tight.skipped, "root_lp": root,
+                 "tightest_ranges": tight_ranges,
+                 "tightest_outside": len(coefficients_outside(tight.form))}
+
+    return {
+        "int_tol": int_tol,
+        "coefficient_limits": [SMALL_COEFFICIENT, LARGE_COEFFICIENT],
+        "ranges": {"overall": coefficient_ranges(mf).to_json(),
+                   "by_equation": by_equation, "by_block": by_block},
+        "outside": outside,
+        "trickle": {"relative_resolution": RELATIVE_RESOLUTION, "rows": len(trickle_rows),
+                    "worst": trickle_rows[:20], "flagged": flagged},
+        "big_m": big_m,
+    }
+
+
+def _range_cells(r: dict[str, Any]) -> list[str]:
+    return [f"[{_fmt(r[k]['min_abs'])}, {_fmt(r[k]['max_abs'])}]"
+            for k in ("matrix", "bounds", "rhs", "objective")]
+
+
+def format_numerics(nm: dict[str, Any], *, show_all: bool = False) -> str:
+    """The text of :func:`numerics`: HiGHS-style coefficient ranges and the findings."""
+    lo_lim, hi_lim = nm["coefficient_limits"]
+    o = nm["ranges"]["overall"]
+    out = ["Coefficient ranges (nonzero |values|):"]
+    for key, word in (("matrix", "Matrix"), ("objective", "Cost"), ("bounds", "Bound"),
+                      ("rhs", "RHS")):
+        out.append(f"  {word:<7}[{_fmt(o[key]['min_abs'])}, {_fmt(o[key]['max_abs'])}]")
+    heads = ["matrix", "bounds", "rhs", "objective"]
+    out += ["", "By equation",
+            tabulate([[e["key"], equation_ranges(e["cites"]) or "-", e["rows"],
+                       *_range_cells(e)] for e in nm["ranges"]["by_equation"]],
+                     headers=["label", "eqs.", "rows", *heads]),
+            "", "By Table 4 block (columns)",
+            tabulate([[b["symbol"], b["description"][:44], *_range_cells(b)]
+                      for b in nm["ranges"]["by_block"]], headers=["block", "meaning", *heads])]
+    outside = nm["outside"]
+    out += ["", f"Coefficients outside [{_fmt(lo_lim)}, {_fmt(hi_lim)}]: {len(outside)}"]
+    shown = outside if show_all else outside[:15]
+    out += [f"  {e['row']:<26} ({e['equation']}, {e['rule'] or 'row as written'}) "
+            f"{_fmt(e['value'])}·{e['column']}" for e in shown]
+    if len(outside) > len(shown):
+        out.append(f"  … and {len(outside) - len(shown)} more (--all or --json)")
+    t = nm["trickle"]
+    out += ["", f"Trickle flow at int_tol = {_fmt(nm['int_tol'])}: in each big-M row, a boolean "
+            "off by int_tol moves the quantity the row switches by |M|·int_tol/|a_x|; judged "
+            f"against {_fmt(t['relative_resolution'])} of the quantity's own scale (its "
+            "largest |bound|)",
+            f"  rows judged: {t['rows']}; rows above the resolution: {len(t['flagged'])}"]
+    worst = t["flagged"] if t["flagged"] else t["worst"][:5]
+    if worst:
+        out.append("  " + ("flagged:" if t["flagged"] else "the closest rows:"))
+        out += [f"    {w['row']:<26} ({w['equation']}, {w['rule'] or 'row as written'}): "
+                f"{w['integer_column']} moves {w['column']} by {_fmt(w['trickle'])} "
+                f"(resolution {_fmt(w['resolution'])}, ratio {_fmt(w['ratio'])})"
+                for w in worst[:15]]
+    bm = nm["big_m"]
+    if bm is not None:
+        tight_matrix = bm["tightest_ranges"]["matrix"]
+        out += ["", "The paper's M (over the box of column bounds) against the tightest M (f's "
+                "bounds with the boolean probed at 1 and at 0, rows propagated)",
+                tabulate([[k, v["count"], v["tightened"], _fmt(v["largest_written"]),
+                           _fmt(v["largest_tightest"]), v["key_constant"],
+                           _fmt(v["median_cut"]), _fmt(v["largest_cut"])]
+                          for k, v in bm["per_rule"].items()],
+                         headers=["rule", "applications", "tightened", "largest constant used",
+                                  "tightest", "key constant", "cut: median", "largest"]),
+                "  (cut: how far the key constant moves, as a share of f's range M − m)",
+                f"  rows rewritten: {bm['changed_rows']}; left as written: "
+                + (", ".join(f"{k} ×{v}" for k, v in bm["left_as_written"].items()) or "none"),
+                f"  with the tightest M: |a_ij| in [{_fmt(tight_matrix['min_abs'])}, "
+                f"{_fmt(tight_matrix['max_abs'])}], "
+                f"{bm['tightest_outside']} coefficients outside [{_fmt(lo_lim)}, {_fmt(hi_lim)}] "
+                f"(as written: {len(outside)})",
+                "", "Root LP bound under each",
+                tabulate([[k, r["column"], r["sense"], _fmt(r["paper_M"]["bound"]),
+                           _fmt(r["tightest_M"]["bound"]), r["paper_M"]["iterations"],
+                           r["tightest_M"]["iterations"]] for k, r in bm["root_lp"].items()],
+                         headers=["objective", "column", "sense", "paper M", "tightest M",
+                                  "iterations", "iterations"])]
+    return "\n".join(out)
