@@ -1,8 +1,9 @@
 """The market catalog (reference/catalogs/market, 97 x 140 x 55 = 746,900 designs per N_a):
 `multicopter optimize`'s own solve beside HiGHS on the same model and beside enumeration.
 
-For each objective at one N_a and payload, in the compact layout with the default hover limit
-(what `multicopter optimize --catalog market --layout compact` solves):
+For each objective at one N_a and payload, in one layout (``compact``, the paper's rows; or
+``designs``, one boolean per admissible design, what `multicopter optimize --catalog market`
+solves by default) with the default hover limit:
 
 - ours: `multicopter.optimize.solve_design` (build, branch-and-bound, refinement, certificate),
   without the tie search, with `--time-limit` per solve;
@@ -10,15 +11,19 @@ For each objective at one N_a and payload, in the compact layout with the defaul
 - enumeration: every design evaluated once (`multicopter.limit_checks.admissible_designs`, what
   `--solver enumerate` does), then the best of each objective (`multicopter.design.best`).
 
-"= exact": the pick is enumeration's optimum or one of its ties.
+"= exact": the pick is enumeration's optimum or one of its ties. Enumeration takes minutes
+at this size: ``--save-exact FILE`` keeps its optima (JSON: objective → [optimum, ties]) and
+``--exact FILE`` reads them back instead of enumerating again.
 
-    python benchmarks/market.py [--actuators 4] [--payload 0] [--objectives ...]
-                                [--time-limit 60] [--no-enumeration]
+    python benchmarks/market.py [--layout compact|designs] [--actuators 4] [--payload 0]
+                                [--objectives ...] [--time-limit 60] [--no-enumeration]
+                                [--save-exact FILE | --exact FILE]
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
 
@@ -29,6 +34,7 @@ from multicopter.assumptions import load_assumptions
 from multicopter.catalog import load_catalog
 from multicopter.constraints import DesignLimits
 from multicopter.design import best
+from multicopter.designs_layout import build_designs_model
 from multicopter.formulation import OBJECTIVES, Spec, build
 from multicopter.limit_checks import admissible_designs
 from multicopter.optimize import solve_design
@@ -46,36 +52,55 @@ def main(argv: list[str] | None = None) -> int:
                         choices=list(OBJECTIVES))
     parser.add_argument("--time-limit", type=float, default=60.0)
     parser.add_argument("--no-enumeration", action="store_true")
+    parser.add_argument("--layout", choices=["compact", "designs"], default="compact")
+    parser.add_argument("--save-exact", metavar="FILE")
+    parser.add_argument("--exact", metavar="FILE")
     args = parser.parse_args(argv)
     catalog, assumptions = load_catalog("market"), load_assumptions()
     limits = DesignLimits(max_hover_throttle=1.0)
-    admissible, t_enum = None, float("nan")
-    if not args.no_enumeration:
+    exact: dict[str, set[tuple[int, int, int]]] = {}
+    t_enum = float("nan")
+    if args.exact:
+        saved = json.loads(open(args.exact, encoding="utf-8").read())
+        t_enum = float(saved.get("seconds", float("nan")))
+        exact = {name: {tuple(saved[name][0]), *(tuple(t) for t in saved[name][1])}
+                 for name in OBJECTIVES if name in saved}
+    elif not args.no_enumeration:
         t0 = time.perf_counter()
         admissible = admissible_designs(catalog, assumptions, args.actuators, args.payload,
                                         limits)
         t_enum = time.perf_counter() - t0
         print(f"enumeration: {len(admissible)} admissible designs in {t_enum:.1f} s",
               file=sys.stderr, flush=True)
+        saved = {"seconds": t_enum, "admissible": len(admissible)}
+        for name in OBJECTIVES:
+            optimum, ties = best(admissible, name)
+            saved[name] = [list(optimum.components), [list(t.components) for t in ties]]
+            exact[name] = {optimum.components, *(t.components for t in ties)}
+        if args.save_exact:
+            with open(args.save_exact, "w", encoding="utf-8") as f:
+                json.dump(saved, f)
     rows = []
     for name in args.objectives:
-        spec = Spec(args.actuators, args.payload, name, "compact", limits)
+        spec = Spec(args.actuators, args.payload, name, args.layout, limits)
         t0 = time.perf_counter()
-        form = build(catalog, assumptions, spec)
+        if args.layout == "designs":
+            built = build_designs_model(catalog, assumptions, spec)
+            model, design_of = built.model, built.design_of
+        else:
+            form = build(catalog, assumptions, spec)
+            model, design_of = form.model, form.design_of
         t_build = time.perf_counter() - t0
-        mf = form.model.matrix()
+        mf = model.matrix()
         shape = (mf.m, mf.n)
         t0 = time.perf_counter()
         ours = solve_design(catalog, assumptions, spec, "bnb", find_ties=False,
                             time_limit=args.time_limit, progress_interval=None)
         t_ours = time.perf_counter() - t0
         t0 = time.perf_counter()
-        peer = oracle_solve(form.model, time_limit=args.time_limit)
+        peer = oracle_solve(model, time_limit=args.time_limit)
         t_peer = time.perf_counter() - t0
-        optima: set[tuple[int, int, int]] = set()
-        if admissible:
-            optimum, ties = best(admissible, name)
-            optima = {optimum.components, *(t.components for t in ties)}
+        optima = exact.get(name, set())
 
         def mark(design, optima=optima):
             if design is None:
@@ -84,14 +109,14 @@ def main(argv: list[str] | None = None) -> int:
                 return str(design)
             return "yes" if design in optima else str(design)
 
-        peer_pick = form.design_of(peer.x) if peer.x is not None else None
+        peer_pick = design_of(peer.x) if peer.x is not None else None
         rows.append([name, f"{shape[1]} x {shape[0]}", f"{t_build:.1f}", ours.status,
                      ours.nodes, f"{t_ours:.1f}",
                      "yes" if ours.certificate and ours.certificate.certified else "no",
                      peer.status, f"{t_peer:.1f}", f"{t_ours / t_peer:.2f}", f"{t_enum:.1f}",
                      f"{mark(ours.design)}, {mark(peer_pick)}"])
         print(f"{name}: {rows[-1]}", file=sys.stderr, flush=True)
-        del form
+        del model, mf
     print(tabulate(rows, headers=HEADERS, tablefmt="github"))
     return 0
 

@@ -369,3 +369,25 @@ def test_enumerate_optimizes_a_market_sample(objective, tmp_path, capsys):
         point = evaluate(load_catalog(folder), paper_assumptions(), design["propeller"],
                          design["motor"], design["battery"], 4, 0.0)
         assert point.feasible
+
+
+@pytest.mark.parametrize("layout, seed, na", [
+    ("compact", 0, 4), ("designs", 0, 4), ("designs", 7, 6), ("designs", 11, 8)])
+def test_bnb_picks_enumerations_optimum_on_a_market_sample(layout, seed, na):
+    """Issue 17: on a seeded sample of the market catalog, our branch-and-bound's pick and
+    ties are enumeration's, certified, for every objective (the flyable designs)."""
+    from multicopter.constraints import DesignLimits
+    from multicopter.formulation import Spec
+    from multicopter.optimize import solve_design
+
+    sample, assumptions = market_sample(5, 6, 5, seed=seed), paper_assumptions()
+    limits = DesignLimits(max_hover_throttle=1.0)
+    for objective in OBJECTIVES:
+        ours = solve_design(sample, assumptions, Spec(na, 0.0, objective, layout, limits), "bnb")
+        exact = solve_design(sample, assumptions, Spec(na, 0.0, objective, layout, limits),
+                             "enumerate")
+        assert ours.status == exact.status, objective
+        if exact.design is None:
+            continue
+        assert (ours.design, sorted(ours.ties)) == (exact.design, sorted(exact.ties)), objective
+        assert ours.certificate.certified and ours.point.flyable, objective
