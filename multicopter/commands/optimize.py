@@ -199,6 +199,18 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def component_legend(catalog: Catalog, designs: list[tuple[int, int, int]]) -> list[str]:
+    """One line per component the designs use: its number and its catalog name, so that a
+    table of numbers can be read with the names beside it."""
+    lines = []
+    for k, (what, lookup) in enumerate((("propeller", catalog.propeller),
+                                        ("motor", catalog.motor),
+                                        ("battery", catalog.battery))):
+        for number in sorted({d[k] for d in designs}):
+            lines.append(f"  {what} {number}: {lookup(number).name}")
+    return lines
+
+
 def _named(entry: dict, catalog: Catalog) -> dict:
     """A design's JSON with the catalog's names of its components (``names``)."""
     if entry.get("propeller") is not None:

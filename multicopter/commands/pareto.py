@@ -20,6 +20,7 @@ from ..formulation import OBJECTIVES
 from ..parallel import Failed, Problem, parallel_options, run_all
 from ..sweep import DISPLAY, ParetoFront, pareto_front, plot_pareto
 from ..validate import PAYLOAD_KG
+from .optimize import component_legend
 from .sweep import add_common_arguments, check_common_arguments, load
 
 HELP = "non-dominated designs of two objectives (ε-constraint MILPs checked by enumeration)"
@@ -99,6 +100,9 @@ def run(args: argparse.Namespace) -> int:
         print(tabulate(rows, headers=["propeller", "motor", "battery", s1.label, s2.label,
                                       "ties", f"gap ({args.objectives[0]})"],
                        floatfmt=".6g", missingval="-"))
+        if f.points:
+            print("components:")
+            print("\n".join(component_legend(catalog, [p.design for p in f.points])))
         if f.agrees:
             print(f"enumeration: the same {len(f.exact)} non-dominated designs")
         else:

@@ -23,7 +23,12 @@ from ..optimize import SOLVERS, DesignResult
 from ..parallel import add_parallel_arguments, parallel_options
 from ..sweep import parse_grid, payload_sweep, plot_sweep
 from ..validate import ACTUATOR_RANGE, IMAGE_EXTENSIONS, PAYLOAD_KG, TIME_LIMIT_S, check_plot_file
-from .optimize import add_design_arguments, check_design_arguments, load_inputs
+from .optimize import (
+    add_design_arguments,
+    check_design_arguments,
+    component_legend,
+    load_inputs,
+)
 
 HELP = "best design per payload and N_a (table, --json, --plot)"
 
@@ -117,6 +122,10 @@ def run(args: argparse.Namespace) -> int:
     if limits:
         print("limits: " + "; ".join(limits.describe()))
     print(tabulate(sweep.table(), headers=sweep.headers(), floatfmt=".4g", missingval="-"))
+    used = [r.design for r in sweep.results if r.design]
+    if used:
+        print("components:")
+        print("\n".join(component_legend(catalog, used)))
     if args.plot:
         print(f"plot: {args.plot}")
     return 0
