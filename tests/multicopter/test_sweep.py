@@ -147,12 +147,12 @@ def test_pareto_command_json_and_plot(tmp_path, capsys):
 def test_text_tables_name_the_components(capsys):
     """Issue 17 item 5: the numbers in a sweep or Pareto table come with the catalog's names."""
     assert main(["sweep", "--payload", "0:1:1", "--actuators", "4", "--objective",
-                 "flight-time", "--quiet"]) == 0
+                 "flight-time", "--solver", "enumerate", "--quiet"]) == 0
     out = capsys.readouterr().out
     assert "flight time [min]" in out and "components:" in out
     assert f"propeller 4: {PAPER.propeller(4).name}" in out
     assert main(["pareto", "--objectives", "flight-time", "price", "--actuators", "4",
-                 "--quiet"]) == 0
+                 "--solver", "oracle", "--quiet"]) == 0
     out = capsys.readouterr().out
     legend = out[out.index("components:"):].splitlines()
     assert f"  motor 1: {PAPER.motor(1).name}" in legend
