@@ -41,6 +41,9 @@ class SolveResult:
         Which solver produced it (``bnb`` or ``oracle``).
     stats : dict
         Solver-specific figures (heuristic incumbents, pruned nodes, ...).
+    tree : milp.bnb.record.TreeRecord or None
+        The search tree, when the branch-and-bound was asked to record it
+        (``BnbOptions.record_tree``).
     """
 
     status: str
@@ -54,6 +57,7 @@ class SolveResult:
     message: str = ""
     solver: str = ""
     stats: dict[str, Any] = field(default_factory=dict)
+    tree: Any = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         if self.status not in STATUSES:

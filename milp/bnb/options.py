@@ -76,6 +76,9 @@ class BnbOptions:
         At every node, the secant rows of the convex (or concave) piecewise-
         linear approximations the model records, where the LP point violates
         them (see :class:`milp.bnb.cuts.SecantCuts`); linear objectives only.
+    reduced_cost_fixing : bool
+        At each node with an incumbent, tighten the integer columns whose LP reduced cost
+        says they cannot leave their bound without the LP value passing the cutoff.
     hints : bool
         Use what the model tells the search beyond its rows when it has it: branching
         priorities (:meth:`milp.model.Model.add_column`) and structure records such as
@@ -111,6 +114,15 @@ class BnbOptions:
     check : bool
         Verify the returned point against the model's rows and bounds and raise
         :class:`milp.errors.SolutionViolationError` if it violates one. Leave on.
+    record_tree : bool
+        Keep one entry per node of the search (its parent, depth, bound, status, what it
+        branched on, its LP's fractional columns) in ``SolveResult.tree``, a
+        :class:`milp.bnb.record.TreeRecord`, for drawing or export (:mod:`milp.treeplot`).
+        The feasibility search that settles an unbounded relaxation is not recorded.
+
+    See Also
+    --------
+    BnbOptions.textbook : the algorithm of a course, for comparison with these defaults.
     """
 
     time_limit: float | None = None
@@ -130,6 +142,7 @@ class BnbOptions:
     gomory_cuts: bool = True
     mir_cuts: bool = True
     secant_cuts: bool = True
+    reduced_cost_fixing: bool = True
     hints: bool = True
     detect_structure: bool | None = None
     backend: str = field(default_factory=lambda: default_backend())
@@ -139,9 +152,52 @@ class BnbOptions:
     qp_eps: float = 1e-9
     check: bool = True
     pool_rel_tol: float | None = None
+    record_tree: bool = False
 
     def __post_init__(self) -> None:
         validate(self)
+
+    @classmethod
+    def textbook(cls, **overrides: object) -> BnbOptions:
+        """The branch-and-bound of a course: LP bound, best-bound, most-fractional, nothing else.
+
+        Best-bound node selection, most-fractional branching on one column at a time
+        (``x_j <= floor`` / ``x_j >= ceil``, no one-hot groups), and none of presolve,
+        cuts (cover, Gomory, MIR, secant), heuristics, bound propagation, the model's hints
+        or structure detection. The optimality proof is the same (the tree is explored until
+        every node is pruned by its LP bound, infeasible or integral), so the optimum is
+        the full solver's; only the work differs. Reduced-cost fixing is off too.
+
+        Parameters
+        ----------
+        **overrides
+            Any other field (``time_limit``, ``node_limit``, ``log``, ``record_tree`` ...).
+
+        Returns
+        -------
+        BnbOptions
+        """
+        settings: dict[str, object] = dict(TEXTBOOK)
+        settings.update(overrides)
+        return cls(**settings)  # type: ignore[arg-type]
+
+
+TEXTBOOK: dict[str, object] = {
+    "node_selection": "best-bound",
+    "branching": "most-fractional",
+    "one_hot": False,
+    "heuristics": False,
+    "propagate": False,
+    "presolve": False,
+    "cuts": False,
+    "gomory_cuts": False,
+    "mir_cuts": False,
+    "secant_cuts": False,
+    "reduced_cost_fixing": False,
+    "hints": False,
+    "detect_structure": False,
+}
+"""The fields :meth:`BnbOptions.textbook` sets (every other field keeps its default)."""
 
 
 def default_backend() -> str:
@@ -181,6 +237,8 @@ def validate(o: BnbOptions) -> None:
         raise bad("pool_rel_tol", "must be None or a finite number >= 0")
     if o.backend not in BACKENDS:
         raise bad("backend", f"must be one of {tuple(sorted(BACKENDS))}")
+    if not isinstance(o.record_tree, bool):
+        raise bad("record_tree", "must be True or False")
     if o.progress_interval is not None and not o.progress_interval > 0:
         raise bad("progress_interval", "must be a positive number of seconds or None")
 

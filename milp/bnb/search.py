@@ -21,6 +21,7 @@ from .heuristics import DIVE_EVERY_NODES, DIVE_SHARE, HeuristicResult, Heuristic
 from .options import BnbOptions
 from .problem import Problem
 from .propagate import Propagator
+from .record import TreeRecorder
 from .report import EventLog, Progress
 from .tree import Node, NodeQueue
 
@@ -61,6 +62,8 @@ class Search:
         ``time.perf_counter()`` at the start of the solve (time limits count from it).
     first_solution : bool
         Stop at the first incumbent (a feasibility search).
+    tree : TreeRecorder or None
+        Told of every node (:mod:`milp.bnb.record`).
     """
 
     def __init__(
@@ -73,6 +76,7 @@ class Search:
         progress: Progress | None = None,
         start: float | None = None,
         first_solution: bool = False,
+        tree: TreeRecorder | None = None,
     ):
         self.p = problem
         self.relax = relaxation
@@ -81,6 +85,7 @@ class Search:
         self.progress = progress
         self.start = time.perf_counter() if start is None else start
         self.first_solution = first_solution
+        self.tree = tree
         self.queue = NodeQueue(options.node_selection)
         self.brancher = Brancher(problem, options.branching, options.one_hot, options.int_tol)
         self.heur = Heuristics(problem, relaxation, options.int_tol, options.feas_tol)
@@ -163,6 +168,8 @@ class Search:
         objective: float | None = None,
         variable: str = "",
     ) -> None:
+        if self.tree is not None:
+            self.tree.event(event, node, bound, objective, variable)
         if self.events is None:
             return
         to = self.p.to_model_sense
@@ -220,6 +227,8 @@ class Search:
             return False
         self.inc_x = x
         self.inc_value = value
+        if self.tree is not None:
+            self.tree.incumbent(node, source, value)
         self.stats["incumbents"] += 1
         if source != "integer":
             self.stats["heuristic_incumbents"] += 1
@@ -331,6 +340,8 @@ class Search:
         if rel.status == "infeasible" and node.id == 0:
             rel = self.relax.recheck(lower, upper, time_limit=self.time_left())
             self.lp_solves += rel.lp_solves
+        if self.tree is not None:
+            self.tree.lp(node, rel)
         if rel.status == "time_limit":
             self.queue.push(node)  # still open: its bound stays in the reported bound
             self.nodes -= 1
@@ -368,7 +379,7 @@ class Search:
             if bound >= self.cutoff():
                 self._prune(node, bound)
                 return None
-        if rel.reduced_costs is not None and self.inc_x is not None:
+        if self.o.reduced_cost_fixing and rel.reduced_costs is not None and self.inc_x is not None:
             self._reduced_cost_fixing(node, rel, lower, upper)
         decision = self.brancher.select(
             rel.x, lower, upper, rel.value, self._prober(lower, upper, rel)
@@ -470,6 +481,8 @@ class Search:
         box: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> None:
         self._log("branched", node, bound, rel.value, decision.label)
+        if self.tree is not None:
+            self.tree.branched(node, decision)
         if len(self.queue) > PROPAGATION_BOXES_MAX_OPEN:
             box = None  # each open pair of siblings would keep two arrays of n bounds
         children = [
@@ -499,6 +512,8 @@ class Search:
         if status == "infeasible":
             bound = math.inf
         self._progress(force=self.progress is not None and self.progress.printed > 0)
+        if self.tree is not None:
+            self.tree.finish(status, message, self.queue.nodes())
         stats: dict[str, Any] = dict(self.stats)
         stats.update(
             group_branches=self.brancher.group_branches,

@@ -16,6 +16,7 @@ from .cuts import SecantCuts, add_root_cuts
 from .options import BnbOptions, option_names
 from .presolve import Presolved, presolve
 from .problem import ImpliedBounds, Problem, build_problem
+from .record import TreeRecorder, presolve_infeasible_record
 from .report import EventLog, Progress
 from .search import Outcome, Search
 from .structure import detect
@@ -96,8 +97,10 @@ def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> 
         if opts.progress_interval is not None
         else None
     )
+    tree = TreeRecorder(problem, opts.int_tol) if opts.record_tree else None
     try:
-        out = Search(problem, relaxation, opts, events=events, progress=progress, start=start).run()
+        out = Search(problem, relaxation, opts, events=events, progress=progress, start=start,
+                     tree=tree).run()
         if out.status == "relaxation_unbounded":
             out = _unbounded_or_infeasible(problem, opts, start, out)
     finally:
@@ -128,6 +131,8 @@ def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> 
             out.stats["pool"] = [reduction.expand(x) for x in out.stats["pool"]]
         out.stats.update(reduction.stats(original))
     result = _result(problem, out, time.perf_counter() - start)
+    if tree is not None:
+        result.tree = tree.record
     if opts.check and result.x is not None:
         model.check(result.x, tol=opts.feas_tol, int_tol=opts.int_tol)
     return result
@@ -141,7 +146,11 @@ def _proven_infeasible(
         EventLog(opts.log).close()
     stats = reduction.stats(problem)
     out = Outcome("infeasible", None, math.inf, math.inf, 0, 0, reduction.infeasible, stats)
-    return _result(problem, out, time.perf_counter() - start)
+    result = _result(problem, out, time.perf_counter() - start)
+    if opts.record_tree:
+        result.tree = presolve_infeasible_record(
+            "maximize" if problem.sign < 0 else "minimize", reduction.infeasible)
+    return result
 
 
 def _with_implications_remapped(
