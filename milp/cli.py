@@ -39,6 +39,27 @@ output:
   it is installed). With --json: {"bnb": {...}, "oracle": {...},
   "settlement": {"agree", "right", "wrong", "reasons", "referee", "summary"}}.
 
+--tree FILE / --tree-json FILE:
+  the branch-and-bound's search tree, as a picture (.png, .pdf or .svg; needs
+  matplotlib) and as JSON. Every node appears once with its status: branched,
+  pruned (by its LP bound, or by its parent's before its LP), infeasible (its LP,
+  or bound propagation without an LP), integer, failed (LP failure) or open (left
+  at a time/node limit). JSON: {"file", "format", "sense", "status", "message",
+  "counts", "processed", "incumbent": {"node", "source", "objective", "path"},
+  "nodes": [{"id", "parent", "depth", "status", "bound", "objective", "lp",
+  "processed", "reason", "branched_on", "branch_kind", "branch_group",
+  "branch_column", "direction", "change", "fractional", "integral",
+  "on_incumbent_path"}]} (see milp.bnb.record); "processed" counts the nodes in
+  the result's "nodes". A large tree is drawn to its first levels with a panel
+  of node counts per depth. Both are checked writable before the solve.
+
+--textbook:
+  the branch-and-bound of a course (BnbOptions.textbook): best-bound node
+  selection, most-fractional branching on one column, and no presolve, cuts,
+  heuristics, propagation, reduced-cost fixing, hints or structure detection.
+  Same optimum, proven the same way; compare its nodes and seconds with the
+  default's.
+
 exit status:
   0 the solve ran, whatever its status (optimal, infeasible, unbounded,
     time_limit, node_limit, error);
@@ -154,6 +175,27 @@ def build_parser() -> argparse.ArgumentParser:
         help="write the branch-and-bound node-event log to FILE, one tab-separated line "
         "per event (format: see milp.bnb); not available with --oracle",
     )
+    solve.add_argument(
+        "--tree",
+        metavar="FILE",
+        default=None,
+        help="draw the search tree to FILE (.png, .pdf, .svg; needs matplotlib); "
+        "not available with --oracle or --compare",
+    )
+    solve.add_argument(
+        "--tree-json",
+        metavar="FILE",
+        default=None,
+        help="write the search tree's nodes to FILE as JSON (keys below); not available "
+        "with --oracle or --compare",
+    )
+    solve.add_argument(
+        "--textbook",
+        action="store_true",
+        help="the textbook branch-and-bound: best-bound, most-fractional, no presolve, "
+        "cuts, heuristics or propagation (see below); with --compare, for its "
+        "branch-and-bound; not available with --oracle",
+    )
     solve.set_defaults(run=_run_solve)
 
     stats = sub.add_parser(
@@ -236,9 +278,37 @@ def _run_solve(args: argparse.Namespace) -> int:
         raise _UsageError("--node-limit is not available with --oracle")
     if args.oracle and args.log is not None:
         raise _UsageError("--log is not available with --oracle (it logs the branch-and-bound)")
+    tree_wanted = args.tree is not None or args.tree_json is not None
+    for flag, given in (("--tree", args.tree), ("--tree-json", args.tree_json)):
+        if given is not None and (args.oracle or args.compare):
+            raise _UsageError(f"{flag} is not available with "
+                              f"{'--oracle' if args.oracle else '--compare'} "
+                              "(it draws the branch-and-bound's tree of a single solve)")
+    if args.textbook and args.oracle:
+        raise _UsageError("--textbook is not available with --oracle (it configures the "
+                          "branch-and-bound)")
+    textbook: dict[str, Any] = {}
+    if args.textbook:
+        from .bnb.options import TEXTBOOK
+
+        textbook = dict(TEXTBOOK)
+    # Checked before the solve: a bad path found after a long solve loses the solve.
+    if args.tree is not None:
+        from .treeplot import IMAGE_ENDINGS, check_output_path, require_matplotlib
+
+        check_output_path(args.tree, "--tree", IMAGE_ENDINGS)
+        require_matplotlib("--tree")
+    if args.tree_json is not None:
+        from .treeplot import check_output_path
+
+        check_output_path(args.tree_json, "--tree-json")
     if not args.compare:
+        extra = dict(textbook, record_tree=True) if tree_wanted else textbook
         model, result = solve_file(args.file, oracle=args.oracle, time_limit=args.time_limit,
-                                   node_limit=args.node_limit, gap=args.gap, log=args.log)
+                                   node_limit=args.node_limit, gap=args.gap, log=args.log,
+                                   **extra)
+        if tree_wanted:
+            _write_tree(args, result)
     else:
         model = _read(args.file)
         # stdout carries only the answer (one JSON object with --json); OSQP 1.1 prints
@@ -251,7 +321,7 @@ def _run_solve(args: argparse.Namespace) -> int:
 
             results = {
                 "bnb": solve(model, time_limit=args.time_limit, node_limit=args.node_limit,
-                             rel_gap=args.gap, log=args.log),
+                             rel_gap=args.gap, log=args.log, **textbook),
                 # The oracle's point is checked by the settlement, not here.
                 "oracle": oracle_solve(model, time_limit=args.time_limit, rel_gap=args.gap,
                                        check=False),
@@ -265,6 +335,19 @@ def _run_solve(args: argparse.Namespace) -> int:
     for key, value in _lines(result, "oracle" if args.oracle else "bnb"):
         print(f"{key:<10} {value}")
     return 0
+
+
+def _write_tree(args: argparse.Namespace, result: SolveResult) -> None:
+    """The picture and the JSON of the search tree (paths checked before the solve)."""
+    from pathlib import Path
+
+    from .treeplot import draw_tree, write_tree_json
+
+    if args.tree_json is not None:
+        write_tree_json(result.tree, args.tree_json, file=str(args.file))
+    if args.tree is not None:
+        how = "textbook branch-and-bound" if args.textbook else "branch-and-bound"
+        draw_tree(result.tree, args.tree, title=f"{Path(args.file).name}: {how}")
 
 
 def _lines(result: Any, solver: str) -> list[tuple[str, str]]:

@@ -4,7 +4,9 @@ Nodes are placed by depth (the root on top), each subtree's leaves side by side,
 parent over the middle of its children. A node's marker says how it ended (branched, pruned,
 infeasible, integer, failed, open); the path from the root to the node where the incumbent
 was found is drawn thick. Branched nodes are labelled with the column they split on and their
-bound, while there are few enough labels to read.
+bound (a one-hot group as its first and last column), the incumbent's node with its value, and
+the edges of the incumbent's path with their bound changes, while there are few enough labels
+to read.
 
 A large tree is cut: only the first levels that hold at most ``max_nodes`` nodes, and at
 most ``max_depth`` levels, are drawn (the incumbent's path within them), each cut subtree
@@ -181,7 +183,9 @@ def draw_tree(
         ax.scatter([x[k] for k in ids], [-record.nodes[k].depth for k in ids], s=size * 2.2,
                    facecolors="none", edgecolors=PATH_COLOUR, linewidths=1.8, zorder=4,
                    label="incumbent's path")
-    labelled = [k for k in shown if record.nodes[k].status in ("branched", "integer")]
+    # Integer leaves sit side by side (a pool's ties): only the incumbent's is labelled.
+    labelled = [k for k in shown if record.nodes[k].status == "branched"
+                or k == record.incumbent_node]
     labels_cut = len(labelled) > max_labels
     if labels_cut:
         labelled = [k for k in labelled if k in path_ids] or [min(shown)]

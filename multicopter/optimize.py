@@ -154,6 +154,10 @@ class DesignResult:
     objective_unit : str
         The unit of ``objective`` (the MILP's: ms for the time constant, kg·cm² for the
         inertias; for ``enumerate`` the same, so that the solvers compare).
+    tree : milp.bnb.record.TreeRecord or None
+        With the option ``record_tree=True`` (``bnb`` only): the search tree of the solve
+        that gave the answer (the last, after any refinements; not the tie searches'
+        re-solves of the oracle path nor the certificate's compact-layout solve).
     """
 
     spec: Spec
@@ -170,6 +174,7 @@ class DesignResult:
     certificate: Certificate | None = None
     refinements: int = 0
     message: str = ""
+    tree: Any = field(default=None, repr=False)
 
     @property
     def total_power_w(self) -> float | None:
@@ -296,7 +301,7 @@ def solve_design(
         return DesignResult(spec, solver, res.status, None, res.objective, None,
                             nodes=sum(r.nodes for r in results),
                             seconds=time.perf_counter() - start, results=results,
-                            refinements=refinements,
+                            refinements=refinements, tree=res.tree,
                             message=_infeasible_reason(catalog, assumptions, spec, res.status))
     # A time or node limit with an incumbent: the incumbent is reported with its certificate
     # (the tree's bound says how far from the exact optimum it can be); no tie search.
@@ -332,7 +337,7 @@ def solve_design(
         sorted(d for d in tied if d != design),
         nodes=sum(r.nodes for r in results), seconds=time.perf_counter() - start,
         milp_values=values, results=results, certificate=certificate,
-        refinements=refinements,
+        refinements=refinements, tree=res.tree,
     )
 
 

@@ -12,7 +12,10 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import sys
+from pathlib import Path
+from typing import Any
 
 from tabulate import tabulate
 
@@ -73,11 +76,113 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-ties", action="store_true",
                         help="do not search for other optimal designs")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
+    add_tree_arguments(parser)
     parser.add_argument("--quiet", action="store_true",
                         help="no progress lines on stderr (one per finished N_a, and the "
                         "branch-and-bound's own every few seconds of a long solve)")
     add_limit_arguments(parser)
     add_parallel_arguments(parser)
+
+
+TREE_NAMING = ("with several N_a, one file per N_a: the N_a goes before the ending "
+               "(tree.png -> tree-4.png, tree-6.png, tree-8.png); with one, FILE itself")
+
+
+def add_tree_arguments(parser: argparse.ArgumentParser) -> None:
+    """--tree, --tree-json and --textbook (the branch-and-bound only)."""
+    parser.add_argument("--tree", metavar="FILE", default=None,
+                        help="draw the branch-and-bound's search tree of each N_a (.png, .pdf, "
+                        "or .svg; needs matplotlib): nodes by depth, marked branched, pruned, "
+                        "infeasible, integer or open, labelled with the paper's column (δ12, "
+                        "x17) and bound, the incumbent's path highlighted; " + TREE_NAMING)
+    parser.add_argument("--tree-json", metavar="FILE", default=None,
+                        help="write each N_a's search tree as JSON (the keys of `python -m "
+                        "milp solve --help`, with actuators, objective_name, layout, "
+                        "refinements); " + TREE_NAMING)
+    parser.add_argument("--textbook", action="store_true",
+                        help="solve with the textbook branch-and-bound (best-bound, "
+                        "most-fractional, no presolve, cuts, heuristics or propagation) to "
+                        "compare its nodes and seconds with the default's; same optimum, but "
+                        "on the paper layout it may not finish: give a --time-limit")
+
+
+def tree_file(path: str, n_actuators: int, several: bool) -> Path:
+    """The file of one N_a's tree: ``path`` itself, or with ``-N_a`` before its ending."""
+    p = Path(path)
+    if not several:
+        return p
+    return p.with_name(f"{p.stem}-{n_actuators}{p.suffix}")
+
+
+def check_tree_arguments(args: argparse.Namespace) -> dict[str, Any]:
+    """Check --tree / --tree-json / --textbook before any work; the B&B options they ask for.
+
+    Raises
+    ------
+    UserInputError
+        With a solver other than bnb, a file that cannot be written, or (for --tree) without
+        matplotlib.
+    """
+    from milp.bnb.options import TEXTBOOK
+    from milp.errors import MilpError
+    from milp.treeplot import IMAGE_ENDINGS, check_output_path
+
+    from ..validate import check_output_file, require_matplotlib
+
+    options: dict[str, Any] = {}
+    wanted = [(flag, value) for flag, value in (("--tree", args.tree),
+                                                 ("--tree-json", args.tree_json),
+                                                 ("--textbook", args.textbook or None))
+              if value is not None]
+    for flag, _ in wanted:
+        if args.solver != "bnb":
+            raise UserInputError(f"{flag} is for --solver bnb (the branch-and-bound), not "
+                                 f"{args.solver}")
+    actuators = args.actuators if isinstance(args.actuators, list) else [args.actuators]
+    several = len(actuators) > 1
+    for n in actuators:
+        if args.tree is not None:
+            check_output_file(tree_file(args.tree, n, several), "--tree", IMAGE_ENDINGS)
+        if args.tree_json is not None:
+            try:
+                check_output_path(tree_file(args.tree_json, n, several), "--tree-json")
+            except MilpError as exc:  # milp's OutputPathError, as this package's error
+                raise UserInputError(str(exc)) from None
+    if args.tree is not None:
+        require_matplotlib("--tree")
+    if args.tree is not None or args.tree_json is not None:
+        options["record_tree"] = True
+    if args.textbook:
+        options.update(TEXTBOOK)
+    return options
+
+
+def paper_name(text: str) -> str:
+    """The paper's symbols in a model's text: ``delta12`` → ``δ12`` (x17 stays x17)."""
+    return re.sub(r"\bdelta(\d+)", r"δ\1", text)
+
+
+def write_trees(args: argparse.Namespace, results: list[DesignResult]) -> None:
+    """Each N_a's tree picture and JSON (paths checked by :func:`check_tree_arguments`)."""
+    from milp.treeplot import draw_tree, write_tree_json
+
+    several = len(results) > 1
+    for r in results:
+        if r.tree is None:
+            continue
+        n = r.spec.n_actuators
+        extra = {"actuators": n, "objective_name": r.spec.objective,
+                 "payload_kg": r.spec.payload_kg, "layout": r.spec.layout,
+                 "textbook": bool(args.textbook), "refinements": r.refinements}
+        if args.tree_json is not None:
+            write_tree_json(r.tree, tree_file(args.tree_json, n, several), **extra)
+        if args.tree is not None:
+            how = "textbook branch-and-bound" if args.textbook else "branch-and-bound"
+            again = (f", the last of {r.refinements + 1} solves (refinements)"
+                     if r.refinements else "")
+            title = (f"N_a = {n}, {r.spec.objective}, payload {r.spec.payload_kg:g} kg, "
+                     f"{r.spec.layout} layout: {how}{again}")
+            draw_tree(r.tree, tree_file(args.tree, n, several), title=title, label=paper_name)
 
 
 def resolve_design_problem(args: argparse.Namespace) -> tuple[str, float]:
@@ -139,7 +244,7 @@ def make_spec(args: argparse.Namespace, n_actuators: int, layout: str) -> Spec:
 def run(args: argparse.Namespace) -> int:
     """Solve one MILP per N_a and print the designs."""
     check_problem_arguments(args)
-    options: dict[str, float | None] = {}
+    options: dict[str, Any] = check_tree_arguments(args)
     if args.time_limit is not None:
         options["time_limit"] = TIME_LIMIT_S.check(args.time_limit, "--time-limit")
     if args.quiet and args.solver == "bnb":
@@ -153,6 +258,7 @@ def run(args: argparse.Namespace) -> int:
     for spec, res in zip(specs, results, strict=True):
         if res.status == "infeasible":
             res.message = _diagnosis(catalog, assumptions, spec)
+    write_trees(args, results)
     best = _best(results)
     if args.json:
         print(json.dumps({
