@@ -143,6 +143,7 @@ def draw_tree(
     Path
     """
     figure_class = _figure_class()
+    from matplotlib.collections import LineCollection as line_collection
     name = label if label is not None else (lambda s: s)
     if not record.nodes:
         raise ValueError("the tree record holds no node")
@@ -162,13 +163,18 @@ def draw_tree(
         ax = fig.add_subplot(grid[0])
         _depth_panel(fig.add_subplot(grid[1]), record, cut_depth)
     path_ids = set(record.incumbent_path()) & shown
+    edges: dict[bool, list] = {False: [], True: []}
     for k in shown:
         n = record.nodes[k]
         if n.parent in shown:
             on_path = k in path_ids and n.parent in path_ids
-            ax.plot([x[n.parent], x[k]], [-record.nodes[n.parent].depth, -n.depth],
-                    color=PATH_COLOUR if on_path else "#b0b0b0",
-                    linewidth=2.6 if on_path else 0.7, zorder=1 + on_path)
+            edges[on_path].append([(x[n.parent], -record.nodes[n.parent].depth),
+                                   (x[k], -n.depth)])
+    for on_path, segments in edges.items():
+        if segments:
+            ax.add_collection(line_collection(
+                segments, colors=PATH_COLOUR if on_path else "#b0b0b0",
+                linewidths=2.6 if on_path else 0.7, zorder=1 + on_path))
     size = 70 if len(shown) <= 120 else 30 if len(shown) <= 600 else 12
     for status, (marker, colour, text) in STYLE.items():
         ids = [k for k in shown if _kind(record.nodes[k]) == status]
@@ -219,7 +225,10 @@ def draw_tree(
     if notes:
         fig.text(0.01, 0.01, "\n".join(notes), fontsize=7, va="bottom", ha="left",
                  color="#444444")
-    fig.tight_layout(rect=(0, 0.025 * (1 + len(notes)) if notes else 0, 1, 1))
+    # Fixed margins (tight_layout costs seconds on a large tree): the legend on the right.
+    legend_in = 2.6
+    fig.subplots_adjust(left=0.6 / width, right=1.0 - legend_in / width, top=1.0 - 0.8 / height,
+                        bottom=(0.55 + 0.16 * len(notes)) / height, hspace=0.3)
     p = Path(path)
     fig.savefig(p, dpi=110)
     return p
