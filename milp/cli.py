@@ -49,9 +49,10 @@ output:
   "nodes": [{"id", "parent", "depth", "status", "bound", "objective", "lp",
   "processed", "reason", "branched_on", "branch_kind", "branch_group",
   "branch_column", "direction", "change", "fractional", "integral",
-  "on_incumbent_path"}]} (see milp.bnb.record); "processed" counts the nodes in
-  the result's "nodes". A large tree is drawn to its first levels with a panel
-  of node counts per depth. Both are checked writable before the solve.
+  "on_incumbent_path"}]} (see milp.bnb.record); "processed" equals the result's
+  "nodes" (but for the feasibility search after an unbounded root relaxation,
+  which is not recorded). A large tree is drawn to its first levels with a
+  panel of node counts per depth. Both are checked writable before the solve.
 
 --textbook:
   the branch-and-bound of a course (BnbOptions.textbook): best-bound node

@@ -26,6 +26,7 @@ Layout (search, relaxation and reporting kept apart)
 - :mod:`.mir`: complemented mixed-integer rounding cuts from the rows and their
   aggregations, with variable bounds substituted (flow covers among them).
 - :mod:`.search`: the loop. :mod:`.report`: progress lines and the event log.
+- :mod:`.record`: the search tree as data (``record_tree=True``), drawn by :mod:`milp.treeplot`.
 - :mod:`milp.relax`: the LP backends and the safe QP bound.
 
 Node-event log
