@@ -10,6 +10,7 @@ HERE = Path(__file__).resolve().parent
 BENCHMARKS = [
     ["paper_models.py", "--repeat", "5"],
     ["reproduce_end_to_end.py"],
+    ["textbook.py", "--time-limit", "60"],
     ["scale.py", "--sizes", "4x3x4", "8x6x6", "12x10x8", "20x15x10", "30x30x15",
      "--time-limit", "60", "--plot", str(HERE.parent / "out" / "bench" / "scale.png")],
     ["miplib.py", "--time-limit", "60"],
