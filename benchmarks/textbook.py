@@ -64,8 +64,9 @@ _CUTS = ("cuts", "gomory_cuts", "mir_cuts", "secant_cuts")
 PIECES: dict[str, tuple[dict[str, object], dict[str, object]]] = {
     # name: (added to the textbook solver, taken from the full solver)
     "one-hot group branching": ({"one_hot": True}, {"one_hot": False}),
-    # the hints (branching priorities on the component groups) act through group branching
-    "hints + one-hot group branching": ({"hints": True, "one_hot": True}, {"hints": False}),
+    # The hints (branching priorities on the component groups) act through group branching,
+    # so they are added with it; taken away alone, structure detection stands in for them.
+    "hints": ({"hints": True, "one_hot": True}, {"hints": False}),
     "bound propagation": ({"propagate": True}, {"propagate": False}),
     "presolve": ({"presolve": True}, {"presolve": False}),
     "cuts (cover, Gomory, MIR, secant)": (dict.fromkeys(_CUTS, True),
@@ -87,10 +88,11 @@ def pieces(design: str, layout: str, time_limit: float) -> list[list[object]]:
     textbook = BnbOptions.textbook(**quiet)
     default = BnbOptions(**quiet)
     runs = [("textbook", textbook)]
-    runs += [(f"textbook + {name}", BnbOptions.textbook(**quiet, **added))
-             for name, (added, _) in PIECES.items()]
+    runs += [(f"textbook + {name}" + (" + one-hot group branching" if name == "hints" else ""),
+              BnbOptions.textbook(**quiet, **added)) for name, (added, _) in PIECES.items()]
     runs.append(("full solver", default))
-    runs += [(f"full solver − {name}", BnbOptions(**quiet, **taken))
+    runs += [(f"full solver − {name}" + (" (structure detection instead)" if name == "hints"
+                                          else ""), BnbOptions(**quiet, **taken))
              for name, (_, taken) in PIECES.items()]
     rows = []
     for name, opts in runs:
