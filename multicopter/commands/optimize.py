@@ -96,8 +96,8 @@ def add_tree_arguments(parser: argparse.ArgumentParser) -> None:
                         "infeasible, integer or open, labelled with the paper's column (δ12, "
                         "x17) and bound, the incumbent's path highlighted; " + TREE_NAMING)
     parser.add_argument("--tree-json", metavar="FILE", default=None,
-                        help="write each N_a's search tree as JSON (the keys of `python -m "
-                        "milp solve --help`, with actuators, objective_name, layout, "
+                        help="write each N_a's search tree as JSON (the keys of 'python -m "
+                        "milp solve --help', with actuators, objective_name, layout, "
                         "refinements); " + TREE_NAMING)
     parser.add_argument("--textbook", action="store_true",
                         help="solve with the textbook branch-and-bound (best-bound, "
