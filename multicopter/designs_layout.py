@@ -171,7 +171,8 @@ def solve_designs(catalog: Catalog, assumptions: Assumptions, spec: Spec, solver
         res = oracle_solve(built.model, time_limit=options.get("time_limit"))
     if res.x is None:
         return DesignResult(spec, solver, res.status, None, res.objective, None,
-                            nodes=res.nodes, seconds=time.perf_counter() - start, results=[res])
+                            nodes=res.nodes, seconds=time.perf_counter() - start, results=[res],
+                            tree=res.tree)
     chosen = built.design_of(res.x)
     column = int(np.argmax(res.x[: len(built.designs)]))
     tied = built.ties_of(column) if find_ties and res.status == "optimal" else [chosen]
@@ -186,4 +187,4 @@ def solve_designs(catalog: Catalog, assumptions: Assumptions, spec: Spec, solver
     return DesignResult(spec, solver, res.status, design, res.objective, point,
                         sorted(d for d in tied if d != design), nodes=res.nodes,
                         seconds=time.perf_counter() - start, results=[res],
-                        certificate=certificate)
+                        certificate=certificate, tree=res.tree)
