@@ -8,6 +8,9 @@ solves by default) with the default hover limit:
 - ours: `multicopter.optimize.solve_design` (build, branch-and-bound, refinement, certificate),
   without the tie search, with `--time-limit` per solve;
 - HiGHS: `scipy.optimize.milp` on the same built model (`milp.oracle.solve`), same time limit;
+  for the designs layout with HiGHS's presolve off (``--highs-presolve`` to keep it): on a
+  one-hot row over hundreds of thousands of columns its presolve alone runs for minutes,
+  past the time limit;
 - enumeration: every design evaluated once (`multicopter.limit_checks.admissible_designs`, what
   `--solver enumerate` does), then the best of each objective (`multicopter.design.best`).
 
@@ -24,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import time
 
@@ -55,6 +59,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--layout", choices=["compact", "designs"], default="compact")
     parser.add_argument("--save-exact", metavar="FILE")
     parser.add_argument("--exact", metavar="FILE")
+    parser.add_argument("--highs-presolve", action="store_true",
+                        help="keep HiGHS's presolve on the designs layout")
     args = parser.parse_args(argv)
     catalog, assumptions = load_catalog("market"), load_assumptions()
     limits = DesignLimits(max_hover_throttle=1.0)
@@ -98,7 +104,10 @@ def main(argv: list[str] | None = None) -> int:
                             time_limit=args.time_limit, progress_interval=None)
         t_ours = time.perf_counter() - t0
         t0 = time.perf_counter()
-        peer = oracle_solve(model, time_limit=args.time_limit)
+        if args.layout == "designs" and not args.highs_presolve:
+            peer = _highs_without_presolve(model, args.time_limit)
+        else:
+            peer = oracle_solve(model, time_limit=args.time_limit)
         t_peer = time.perf_counter() - t0
         optima = exact.get(name, set())
 
@@ -119,6 +128,22 @@ def main(argv: list[str] | None = None) -> int:
         del model, mf
     print(tabulate(rows, headers=HEADERS, tablefmt="github"))
     return 0
+
+
+def _highs_without_presolve(model, time_limit: float):
+    """``scipy.optimize.milp`` (HiGHS) with its presolve off, ``mip_rel_gap = 0``: what
+    :func:`milp.oracle.solve` does, less the presolve."""
+    from scipy.optimize import Bounds, LinearConstraint, milp
+
+    from milp import SolveResult
+
+    mf = model.matrix()
+    r = milp(mf.c, constraints=LinearConstraint(mf.A, mf.row_lower, mf.row_upper),
+             bounds=Bounds(mf.col_lower, mf.col_upper), integrality=mf.integrality,
+             options={"presolve": False, "time_limit": time_limit, "mip_rel_gap": 0.0})
+    status = {0: "optimal", 1: "time_limit", 2: "infeasible"}.get(r.status, "error")
+    return SolveResult(status, x=r.x, objective=float(r.fun) if r.x is not None else math.nan,
+                       solver="oracle", message=r.message)
 
 
 if __name__ == "__main__":

@@ -35,17 +35,15 @@ of the designer limits it takes the hover limit only (``--max-hover-throttle``,
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
-from milp import LinExpr, Model, SolveResult
+from milp import LinExpr, Model
 
 from .assumptions import Assumptions
 from .catalog import Catalog
-from .design import TIE_RELATIVE_TOLERANCE, design_table, evaluate, objective
+from .design import TIE_RELATIVE_TOLERANCE, design_table
 from .errors import UserInputError
 from .formulation import OBJECTIVE_UNITS, Spec
 
@@ -73,12 +71,16 @@ class DesignsModel:
     designs: np.ndarray
     values: np.ndarray
 
-    def design_of(self, x: np.ndarray) -> tuple[int, int, int]:
-        """The design a solution chooses."""
+    def column_of(self, x: np.ndarray) -> int:
+        """The design column a solution chooses."""
         k = int(np.argmax(np.asarray(x)[: len(self.designs)]))
         if not math.isclose(float(x[k]), 1.0, abs_tol=1e-6):
             raise ValueError("the solution chooses no single design")
-        return tuple(int(v) for v in self.designs[k])  # type: ignore[return-value]
+        return k
+
+    def design_of(self, x: np.ndarray) -> tuple[int, int, int]:
+        """The design a solution chooses."""
+        return tuple(int(v) for v in self.designs[self.column_of(x)])  # type: ignore[return-value]
 
     def ties_of(self, column: int) -> list[tuple[int, int, int]]:
         """Every design whose exact objective ties with design column ``column``'s."""
@@ -141,50 +143,3 @@ def build_designs_model(catalog: Catalog, assumptions: Assumptions, spec: Spec) 
                    labels=labels, provenances=provenances, metas=[None] * rows)
     model.set_objective(LinExpr(dict(zip(range(k), values.tolist(), strict=True))))
     return DesignsModel(model, designs, values)
-
-
-def solve_designs(catalog: Catalog, assumptions: Assumptions, spec: Spec, solver: str,
-                  *, find_ties: bool, **options: Any) -> Any:
-    """:func:`multicopter.optimize.solve_design` for the designs layout."""
-    from .optimize import (
-        BOUND_SAFETY,
-        Certificate,
-        DesignResult,
-        infeasible_reason,
-        reported_among_ties,
-    )
-
-    start = time.perf_counter()
-    built = build_designs_model(catalog, assumptions, spec)
-    if len(built.designs) == 0:
-        res = SolveResult("infeasible", message="no design meets the constraints")
-        return DesignResult(spec, solver, "infeasible", None, math.nan, None,
-                            seconds=time.perf_counter() - start, results=[res],
-                            message=infeasible_reason(catalog, assumptions, spec, "infeasible"))
-    if solver == "bnb":
-        from milp.bnb import solve
-
-        res = solve(built.model, **options)
-    else:
-        from milp.oracle import solve as oracle_solve
-
-        res = oracle_solve(built.model, time_limit=options.get("time_limit"))
-    if res.x is None:
-        return DesignResult(spec, solver, res.status, None, res.objective, None,
-                            nodes=res.nodes, seconds=time.perf_counter() - start, results=[res],
-                            tree=res.tree)
-    chosen = built.design_of(res.x)
-    column = int(np.argmax(res.x[: len(built.designs)]))
-    tied = built.ties_of(column) if find_ties and res.status == "optimal" else [chosen]
-    design = reported_among_ties(tied)
-    point = evaluate(catalog, assumptions, *design, spec.n_actuators, spec.payload_kg)
-    exact = objective(spec.objective).value(point) * OBJECTIVE_UNITS[spec.objective][0]
-    bound = res.bound if math.isfinite(res.bound) else -math.inf
-    if math.isfinite(bound):
-        bound -= BOUND_SAFETY * max(1.0, abs(bound))
-    certificate = Certificate.of(exact, bound, "the MILP's bound; the designs layout holds "
-                                 "every design's exact objective")
-    return DesignResult(spec, solver, res.status, design, res.objective, point,
-                        sorted(d for d in tied if d != design), nodes=res.nodes,
-                        seconds=time.perf_counter() - start, results=[res],
-                        certificate=certificate, tree=res.tree)

@@ -54,6 +54,7 @@ from .design import (
     evaluate,
     objective,
 )
+from .designs_layout import build_designs_model
 from .errors import UserInputError
 from .formulation import OBJECTIVE_UNITS, Formulation, Spec, build
 from .limit_checks import best_within_limits, hover_diagnosis
@@ -275,9 +276,8 @@ def solve_design(
     if solver == "enumerate":
         return _enumerate(catalog, assumptions, spec)
     if spec.layout == "designs":  # the physics outside the matrix: multicopter.designs_layout
-        from .designs_layout import solve_designs
-
-        return solve_designs(catalog, assumptions, spec, solver, find_ties=find_ties, **options)
+        return _solve_designs(catalog, assumptions, spec, solver, find_ties=find_ties,
+                              **options)
     start = time.perf_counter()
     form = build(catalog, assumptions, spec)
     if solver == "bnb" and find_ties:
@@ -343,6 +343,47 @@ def solve_design(
         milp_values=values, results=results, certificate=certificate,
         refinements=refinements, tree=res.tree,
     )
+
+
+def _solve_designs(catalog: Catalog, assumptions: Assumptions, spec: Spec, solver: str,
+                   *, find_ties: bool, **options: Any) -> DesignResult:
+    """:func:`solve_design` for the designs layout (:mod:`multicopter.designs_layout`): the
+    model's coefficients are the designs' exact objectives, so its bound certifies the pick
+    and its ties are read off the coefficients."""
+    start = time.perf_counter()
+    built = build_designs_model(catalog, assumptions, spec)
+    if len(built.designs) == 0:
+        res = SolveResult("infeasible", message="no design meets the constraints")
+        return DesignResult(spec, solver, "infeasible", None, math.nan, None,
+                            seconds=time.perf_counter() - start, results=[res],
+                            message=infeasible_reason(catalog, assumptions, spec, "infeasible"))
+    if solver == "bnb":
+        from milp.bnb import solve
+
+        res = solve(built.model, **options)
+    else:
+        from milp.oracle import solve as oracle_solve
+
+        res = oracle_solve(built.model, time_limit=options.get("time_limit"))
+    if res.x is None:
+        return DesignResult(spec, solver, res.status, None, res.objective, None,
+                            nodes=res.nodes, seconds=time.perf_counter() - start, results=[res],
+                            tree=res.tree)
+    column = built.column_of(res.x)
+    tied = (built.ties_of(column) if find_ties and res.status == "optimal"
+            else [built.design_of(res.x)])
+    design = reported_among_ties(tied)
+    point = evaluate(catalog, assumptions, *design, spec.n_actuators, spec.payload_kg)
+    exact = objective(spec.objective).value(point) * OBJECTIVE_UNITS[spec.objective][0]
+    bound = res.bound if math.isfinite(res.bound) else -math.inf
+    if math.isfinite(bound):
+        bound -= BOUND_SAFETY * max(1.0, abs(bound))
+    certificate = Certificate.of(exact, bound, "the MILP's bound; the designs layout holds "
+                                 "every design's exact objective")
+    return DesignResult(spec, solver, res.status, design, res.objective, point,
+                        sorted(d for d in tied if d != design), nodes=res.nodes,
+                        seconds=time.perf_counter() - start, results=[res],
+                        certificate=certificate, tree=res.tree)
 
 
 def infeasible_reason(catalog: Catalog, assumptions: Assumptions, spec: Spec,
