@@ -61,6 +61,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--exact", metavar="FILE")
     parser.add_argument("--highs-presolve", action="store_true",
                         help="keep HiGHS's presolve on the designs layout")
+    parser.add_argument("--no-highs", action="store_true",
+                        help="leave HiGHS out (on the full designs layout it does not finish: "
+                        "benchmarks/README.md)")
     args = parser.parse_args(argv)
     catalog, assumptions = load_catalog("market"), load_assumptions()
     limits = DesignLimits(max_hover_throttle=1.0)
@@ -104,7 +107,9 @@ def main(argv: list[str] | None = None) -> int:
                             time_limit=args.time_limit, progress_interval=None)
         t_ours = time.perf_counter() - t0
         t0 = time.perf_counter()
-        if args.layout == "designs" and not args.highs_presolve:
+        if args.no_highs:
+            peer = None
+        elif args.layout == "designs" and not args.highs_presolve:
             peer = _highs_without_presolve(model, args.time_limit)
         else:
             peer = oracle_solve(model, time_limit=args.time_limit)
@@ -118,11 +123,12 @@ def main(argv: list[str] | None = None) -> int:
                 return str(design)
             return "yes" if design in optima else str(design)
 
-        peer_pick = design_of(peer.x) if peer.x is not None else None
+        peer_pick = design_of(peer.x) if peer is not None and peer.x is not None else None
         rows.append([name, f"{shape[1]} x {shape[0]}", f"{t_build:.1f}", ours.status,
                      ours.nodes, f"{t_ours:.1f}",
                      "yes" if ours.certificate and ours.certificate.certified else "no",
-                     peer.status, f"{t_peer:.1f}", f"{t_ours / t_peer:.2f}", f"{t_enum:.1f}",
+                     *((peer.status, f"{t_peer:.1f}", f"{t_ours / t_peer:.2f}") if peer
+                       else ("-", "-", "-")), f"{t_enum:.1f}",
                      f"{mark(ours.design)}, {mark(peer_pick)}"])
         print(f"{name}: {rows[-1]}", file=sys.stderr, flush=True)
         del model, mf
