@@ -21,6 +21,7 @@ from .heuristics import DIVE_EVERY_NODES, DIVE_SHARE, HeuristicResult, Heuristic
 from .options import BnbOptions
 from .problem import Problem
 from .propagate import Propagator
+from .redcost import RootDuals, tighten
 from .report import EventLog, Progress
 from .tree import Node, NodeQueue
 
@@ -96,6 +97,10 @@ class Search:
                                            if self.brancher.group_priority[g] > 0])
         self.inc_x: np.ndarray | None = None
         self.inc_value = math.inf
+        # The box every node starts from: the root's, tightened for the whole tree by the
+        # root LP's reduced costs at each new incumbent (milp.bnb.redcost).
+        self.lower, self.upper = problem.lower.copy(), problem.upper.copy()
+        self.root_duals: RootDuals | None = None
         self.pool: list[tuple[float, np.ndarray]] = []  # (internal value, point), pool mode
         # The smallest bound of every leaf closed without proof that it holds
         # nothing better than the incumbent (pruned within the gap, integral,
@@ -115,6 +120,7 @@ class Search:
             "rejected_points": 0,
             "max_depth": 0,
             "reduced_cost_fixings": 0,
+            "root_reduced_cost_fixings": 0,
             "propagation_fixings": 0,
             "propagation_infeasible": 0,
         }
@@ -225,6 +231,7 @@ class Search:
             self.stats["heuristic_incumbents"] += 1
             self._log("heuristic", node, None, value, source)
         self.queue.switch_to_best_bound()
+        self._root_reduced_cost_fixing()
         return True
 
     def _integral_point(self, x: np.ndarray) -> HeuristicResult:
@@ -310,7 +317,7 @@ class Search:
         """Solve one node and act on it; an Outcome only when the search must stop."""
         self.nodes += 1
         self.stats["max_depth"] = max(self.stats["max_depth"], node.depth)
-        lower, upper = node.bounds(self.p.lower, self.p.upper)
+        lower, upper = node.bounds(self.lower, self.upper)
         box = None
         if self.propagator is not None:
             pr = self.propagator.run(lower, upper, node.prop_start)
@@ -368,6 +375,9 @@ class Search:
             if bound >= self.cutoff():
                 self._prune(node, bound)
                 return None
+        if rel.reduced_costs is not None and node.id == 0:
+            self.root_duals = RootDuals(rel.bound, rel.reduced_costs, rel.x, lower.copy(),
+                                        upper.copy())
         if rel.reduced_costs is not None and self.inc_x is not None:
             self._reduced_cost_fixing(node, rel, lower, upper)
         decision = self.brancher.select(
@@ -376,50 +386,47 @@ class Search:
         self._branch(node, decision, bound, rel, box)
         return None
 
+    def _threshold(self) -> float:
+        """Points of value below this are the ones still wanted (reduced-cost fixing's T):
+        the cutoff, or for an integral objective midway to the next integer below."""
+        if self.p.integral_objective and self.o.pool_rel_tol is None:
+            return self.inc_value - 0.5
+        return self.cutoff()
+
     def _reduced_cost_fixing(
         self, node: Node, rel: Relaxed, lower: np.ndarray, upper: np.ndarray
     ) -> None:
-        """Tighten integer columns that cannot move off their bound without passing the cutoff.
+        """Tighten integer columns that cannot move off their bound without passing the cutoff
+        (:mod:`milp.bnb.redcost`, on this node's LP).
 
-        LP duality: moving a nonbasic column t units off its bound raises the
-        LP value by at least ``|d_j|·t`` (d_j its reduced cost), so within
-        this node no point with ``x_j`` beyond ``bound + (T − z)/|d_j|`` has
-        value below T. T is the cutoff (for an integral objective, midway to
-        the next integer). The changes are added to the node, so all its
-        descendants inherit them; at the root they hold for the whole tree.
-        The least value of what was cut off joins the closed bound.
+        The changes are added to the node, so all its descendants inherit them; at the root
+        they hold for the whole tree. The least value of what was cut off joins the closed
+        bound.
         """
-        z = rel.bound
-        integral = self.p.integral_objective and self.o.pool_rel_tol is None
-        T = self.inc_value - 0.5 if integral else self.cutoff()
-        room = T - z
-        if not room > 0:
+        t = tighten(rel.bound, rel.reduced_costs, rel.x, lower, upper, self.p.int_idx,
+                    self._threshold())
+        if t is None:
             return
-        ints = self.p.int_idx
-        d = rel.reduced_costs[ints]
-        x = rel.x[ints]
-        lo, hi = lower[ints], upper[ints]
-        tol = 1e-7
-        at_lo = (d > tol) & (np.abs(x - lo) <= 1e-9) & (hi > lo)
-        at_hi = (d < -tol) & (np.abs(x - hi) <= 1e-9) & (hi > lo)
-        if not (at_lo.any() or at_hi.any()):
+        self.closed_bound = min(self.closed_bound, self.p.round_bound(t.cut_value))
+        self._add_changes(node, t.cols, t.lower, t.upper)
+        lower[t.cols] = t.lower
+        upper[t.cols] = t.upper
+        self.stats["reduced_cost_fixings"] += int(t.cols.size)
+
+    def _root_reduced_cost_fixing(self) -> None:
+        """At a new incumbent: tighten the box of the whole tree with the root LP's duals."""
+        if self.root_duals is None:
             return
-        with np.errstate(divide="ignore", invalid="ignore"):  # inf − inf where not used
-            steps = np.floor(room / np.abs(d) + 1e-9)
-            new_hi = np.where(at_lo, lo + steps, hi)
-            new_lo = np.where(at_hi, hi - steps, lo)
-        tighter = (new_hi < hi) | (new_lo > lo)
-        if not tighter.any():
+        t = self.root_duals.tighten(self.p.int_idx, self._threshold())
+        if t is None:
             return
-        k = np.flatnonzero(tighter)
-        cols = ints[k]
-        # What was cut off: at least z + |d_j|·(steps + 1) for each column.
-        cut_value = float(np.min(z + np.abs(d[k]) * (steps[k] + 1.0)))
-        self.closed_bound = min(self.closed_bound, self.p.round_bound(cut_value))
-        self._add_changes(node, cols, new_lo[k], new_hi[k])
-        lower[cols] = new_lo[k]
-        upper[cols] = new_hi[k]
-        self.stats["reduced_cost_fixings"] += int(k.size)
+        moved = (t.lower > self.lower[t.cols]) | (t.upper < self.upper[t.cols])
+        if not moved.any():
+            return
+        self.closed_bound = min(self.closed_bound, self.p.round_bound(t.cut_value))
+        np.maximum.at(self.lower, t.cols, t.lower)
+        np.minimum.at(self.upper, t.cols, t.upper)
+        self.stats["root_reduced_cost_fixings"] += int(np.count_nonzero(moved))
 
     @staticmethod
     def _add_changes(node: Node, cols: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> None:
