@@ -108,13 +108,18 @@ def gomory_cuts(
         if MIN_FRACTION <= f0 <= 1.0 - MIN_FRACTION:
             sources.append((abs(f0 - 0.5), position, k, f0))
     sources.sort()
-    A = sp.csr_matrix(A)
+    if not sources:
+        return []
+    # Aᵀ once per call: each cut substitutes its slack terms through it (slicing A's rows
+    # per cut cost more than the rest of the cut).
+    At = sp.csr_matrix(A).T.tocsr()
     cuts = []
     for _, position, k, f0 in sources[:max_cuts]:
         alpha = tableau.row(position)
         if alpha is None:
             continue
-        cut = _one_cut(alpha, k, f0, tableau.status, lo, hi, integral_var, A, lower, upper, x)
+        cut = _one_cut(alpha, k, f0, tableau.status, lo, hi, integral_var, At, lower, upper,
+                       x)
         if cut is not None:
             cuts.append(cut)
     return cuts
@@ -128,12 +133,15 @@ def _one_cut(
     lo: np.ndarray,
     hi: np.ndarray,
     integral_var: np.ndarray,
-    A: sp.csr_matrix,
+    At: sp.csr_matrix,
     lower: np.ndarray,
     upper: np.ndarray,
     x: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray, float] | None:
-    """The GMI cut of one tableau row (source x_k, fractional part f0), or None."""
+    """The GMI cut of one tableau row (source x_k, fractional part f0), or None.
+
+    ``At`` is the transpose of the LP's row matrix.
+    """
     n = x.size
     alpha = np.where(np.abs(alpha) < ZERO, 0.0, alpha)
     alpha[k] = 0.0
@@ -164,7 +172,9 @@ def _one_cut(
     np.add.at(gamma, nb[is_col], on_v[is_col])
     rows = nb[~is_col] - n
     if rows.size:
-        gamma += A[rows].T @ on_v[~is_col]
+        on_rows = np.zeros(At.shape[1])
+        on_rows[rows] = on_v[~is_col]
+        gamma += At @ on_rows
     return _cleaned(gamma, rhs, lower, upper, x)
 
 

@@ -26,8 +26,10 @@ from .report import EventLog, Progress
 from .tree import Node, NodeQueue
 
 #: Children inherit their parent's propagated box (see Propagator.run's ``start``) while
-#: fewer nodes than this are open; beyond, they propagate from their own bounds.
-PROPAGATION_BOXES_MAX_OPEN = 2000
+#: the open nodes hold fewer bounds than this (two siblings share one box of 2·n floats);
+#: beyond, they propagate from their own bounds, all rows again. A budget in floats, not
+#: in nodes: on a small model a tree of many thousand open nodes keeps its boxes.
+PROPAGATION_BOX_FLOATS = 2**23
 
 
 @dataclass
@@ -477,8 +479,8 @@ class Search:
         box: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> None:
         self._log("branched", node, bound, rel.value, decision.label)
-        if len(self.queue) > PROPAGATION_BOXES_MAX_OPEN:
-            box = None  # each open pair of siblings would keep two arrays of n bounds
+        if len(self.queue) * self.p.n > PROPAGATION_BOX_FLOATS:
+            box = None
         children = [
             Node(
                 self.next_id + k,
