@@ -4,12 +4,8 @@ LP duality: at an optimal basis of value ``z``, moving a nonbasic column ``t`` u
 its bound raises the LP value by at least ``|d_j|·t`` (``d_j`` its reduced cost). So in
 the box that LP was solved over, no point with value below a threshold ``T`` has ``x_j``
 further than ``(T − z)/|d_j|`` from that bound; for an integer column, ``floor`` of that
-many steps. The search uses the rule twice:
-
-- at every node with an incumbent, on the node's own LP (the changes hold in its subtree);
-- on the root LP's duals, kept from the root (:class:`RootDuals`), again each time a better
-  incumbent lowers ``T``: the changes then hold in the whole tree, for the open nodes too,
-  which the node rule only reaches for the nodes solved after the incumbent.
+many steps. The search applies the rule at every node with an incumbent, on the node's own
+LP: the changes hold in its subtree (at the root, in the whole tree).
 
 What is cut off has value at least ``z + |d_j|·(steps + 1)``; the caller keeps the least
 such value as a bound of the region it closed.
@@ -85,19 +81,3 @@ def tighten(
         return None
     cut_value = float(np.min(value + np.abs(d[k]) * (steps[k] + 1.0)))
     return Tightening(cols[k], new_lo[k], new_hi[k], cut_value)
-
-
-@dataclass
-class RootDuals:
-    """The root LP's bound, reduced costs, point and box, for :func:`tighten` later."""
-
-    value: float
-    reduced_costs: np.ndarray
-    x: np.ndarray
-    lower: np.ndarray
-    upper: np.ndarray
-
-    def tighten(self, cols: np.ndarray, threshold: float) -> Tightening | None:
-        """:func:`tighten` on the root LP, for a new threshold."""
-        return tighten(self.value, self.reduced_costs, self.x, self.lower, self.upper, cols,
-                       threshold)

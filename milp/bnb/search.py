@@ -21,7 +21,7 @@ from .heuristics import DIVE_EVERY_NODES, DIVE_SHARE, HeuristicResult, Heuristic
 from .options import BnbOptions
 from .problem import Problem
 from .propagate import Propagator
-from .redcost import RootDuals, tighten
+from .redcost import tighten
 from .report import EventLog, Progress
 from .tree import Node, NodeQueue
 
@@ -99,10 +99,6 @@ class Search:
                                            if self.brancher.group_priority[g] > 0])
         self.inc_x: np.ndarray | None = None
         self.inc_value = math.inf
-        # The box every node starts from: the root's, tightened for the whole tree by the
-        # root LP's reduced costs at each new incumbent (milp.bnb.redcost).
-        self.lower, self.upper = problem.lower.copy(), problem.upper.copy()
-        self.root_duals: RootDuals | None = None
         self.pool: list[tuple[float, np.ndarray]] = []  # (internal value, point), pool mode
         # The smallest bound of every leaf closed without proof that it holds
         # nothing better than the incumbent (pruned within the gap, integral,
@@ -122,7 +118,6 @@ class Search:
             "rejected_points": 0,
             "max_depth": 0,
             "reduced_cost_fixings": 0,
-            "root_reduced_cost_fixings": 0,
             "propagation_fixings": 0,
             "propagation_infeasible": 0,
         }
@@ -233,7 +228,6 @@ class Search:
             self.stats["heuristic_incumbents"] += 1
             self._log("heuristic", node, None, value, source)
         self.queue.switch_to_best_bound()
-        self._root_reduced_cost_fixing()
         return True
 
     def _integral_point(self, x: np.ndarray) -> HeuristicResult:
@@ -319,7 +313,7 @@ class Search:
         """Solve one node and act on it; an Outcome only when the search must stop."""
         self.nodes += 1
         self.stats["max_depth"] = max(self.stats["max_depth"], node.depth)
-        lower, upper = node.bounds(self.lower, self.upper)
+        lower, upper = node.bounds(self.p.lower, self.p.upper)
         box = None
         if self.propagator is not None:
             pr = self.propagator.run(lower, upper, node.prop_start)
@@ -377,9 +371,6 @@ class Search:
             if bound >= self.cutoff():
                 self._prune(node, bound)
                 return None
-        if rel.reduced_costs is not None and node.id == 0:
-            self.root_duals = RootDuals(rel.bound, rel.reduced_costs, rel.x, lower.copy(),
-                                        upper.copy())
         if rel.reduced_costs is not None and self.inc_x is not None:
             self._reduced_cost_fixing(node, rel, lower, upper)
         decision = self.brancher.select(
@@ -414,21 +405,6 @@ class Search:
         lower[t.cols] = t.lower
         upper[t.cols] = t.upper
         self.stats["reduced_cost_fixings"] += int(t.cols.size)
-
-    def _root_reduced_cost_fixing(self) -> None:
-        """At a new incumbent: tighten the box of the whole tree with the root LP's duals."""
-        if self.root_duals is None:
-            return
-        t = self.root_duals.tighten(self.p.int_idx, self._threshold())
-        if t is None:
-            return
-        moved = (t.lower > self.lower[t.cols]) | (t.upper < self.upper[t.cols])
-        if not moved.any():
-            return
-        self.closed_bound = min(self.closed_bound, self.p.round_bound(t.cut_value))
-        np.maximum.at(self.lower, t.cols, t.lower)
-        np.minimum.at(self.upper, t.cols, t.upper)
-        self.stats["root_reduced_cost_fixings"] += int(np.count_nonzero(moved))
 
     @staticmethod
     def _add_changes(node: Node, cols: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> None:

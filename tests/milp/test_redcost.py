@@ -1,14 +1,12 @@
-"""Reduced-cost bound tightening (milp.bnb.redcost): the rule by hand, its validity against
-enumeration, and the root's duals reused for the whole tree at new incumbents."""
+"""Reduced-cost bound tightening (milp.bnb.redcost): the rule by hand and its validity
+against enumeration."""
 
 import itertools
 
 import numpy as np
 import scipy.sparse as sp
 
-from milp import LinExpr, Model
-from milp.bnb import solve
-from milp.bnb.redcost import RootDuals, tighten
+from milp.bnb.redcost import tighten
 from milp.relax import HighsBackend, LPData
 
 
@@ -62,47 +60,3 @@ def test_every_better_integer_point_keeps_the_tightened_bounds():
                     if off.any():
                         assert cost @ p >= t.cut_value - 1e-9
     assert moved > 10 and checked > 50
-
-
-def test_root_duals_tighten_for_a_new_threshold():
-    x = np.array([0.0, 1.0])
-    duals = RootDuals(0.0, np.array([2.0, 0.0]), x, np.zeros(2), np.full(2, 9.0))
-    # Column 0 at 0 with d = 2: one step under T = 3, two under T = 5; column 1 is basic.
-    assert list(duals.tighten(np.arange(2), 3.0).upper) == [1.0]
-    assert list(duals.tighten(np.arange(2), 5.0).upper) == [2.0]
-
-
-def general_integer_knapsacks(seed: int) -> Model:
-    """Two knapsack rows over general integers, with a fixed charge: a tree that finds
-    better incumbents as it goes, so the root's duals are used more than once."""
-    rng = np.random.default_rng(seed)
-    m = Model(f"gik{seed}")
-    n = 12
-    xs = [m.add_column(f"x{i}", 0, 6, "integer") for i in range(n)]
-    ys = [m.add_binary(f"y{i}") for i in range(n)]
-    for i in range(n):
-        m.add_row(xs[i] - 6 * ys[i], "<=", 0, label=f"link{i}")
-    for k in range(2):
-        w = rng.integers(3, 20, n)
-        m.add_row(LinExpr.sum(int(wi) * x for wi, x in zip(w, xs, strict=True)), "<=",
-                  int(w.sum()), label=f"cap{k}")
-    v = rng.integers(4, 30, n)
-    f = rng.integers(5, 40, n)
-    m.set_objective(LinExpr.sum(int(vi) * x - int(fi) * y
-                                for vi, fi, x, y in zip(v, f, xs, ys, strict=True)),
-                    "maximize")
-    return m
-
-
-def test_root_reduced_cost_fixing_keeps_the_optimum():
-    from milp.oracle import solve_highspy
-
-    used = 0
-    for seed in range(6):
-        model = general_integer_knapsacks(seed)
-        ours = solve(model, presolve=False, cuts=False)
-        ref = solve_highspy(model)
-        assert ours.status == ref.status == "optimal"
-        assert abs(ours.objective - ref.objective) <= 1e-9 * max(1.0, abs(ref.objective))
-        used += ours.stats["root_reduced_cost_fixings"]
-    assert used > 0
