@@ -42,6 +42,8 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from milp import SolveResult
+from milp.bnb import solve as bnb_solve
+from milp.oracle import solve as oracle_solve
 from milp.polish import polish
 
 from .assumptions import Assumptions
@@ -225,13 +227,11 @@ class DesignResult:
 
 
 def _solve_model(form: Formulation, solver: str, options: dict[str, Any]) -> SolveResult:
+    # Both solvers are imported with this module: an import on first use would fall inside
+    # the first design's `seconds` (milp.bnb's modules, about 0.1-0.3 s), and only for bnb.
     if solver == "bnb":
-        from milp.bnb import solve
-
-        res = solve(form.model, **options)
+        res = bnb_solve(form.model, **options)
     else:
-        from milp.oracle import solve as oracle_solve
-
         res = oracle_solve(form.model, **{k: v for k, v in options.items() if k == "time_limit"})
     if res.status == "optimal" and res.x is not None:
         # The objective of the integer assignment found, without the integrality

@@ -92,15 +92,14 @@ class Brancher:
     def _pseudo_costs(self, cols: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         out = []
         for d in (0, 1):
-            known = self.pc_count[d] > 0
-            avg = (
-                float(np.mean(self.pc_sum[d, known] / self.pc_count[d, known]))
-                if known.any()
-                else 1.0
-            )
             cnt = self.pc_count[d, cols]
-            with np.errstate(invalid="ignore", divide="ignore"):
-                val = np.where(cnt > 0, self.pc_sum[d, cols] / np.maximum(cnt, 1), avg)
+            val = self.pc_sum[d, cols] / np.maximum(cnt, 1)
+            unseen = cnt == 0
+            if unseen.any():  # the average over the columns observed stands in for them
+                known = self.pc_count[d] > 0
+                avg = (float(np.mean(self.pc_sum[d, known] / self.pc_count[d, known]))
+                       if known.any() else 1.0)
+                val[unseen] = avg
             out.append(val)
         return out[0], out[1]
 

@@ -46,6 +46,11 @@ TAIL_SHRINK = 0.6
 REGIONS_CHECKED_WHOLE = 4096
 #: A new integer bound is taken if it moves by at least this much after rounding.
 _INT_SLACK = 1e-6
+#: Node propagation is judged after this many nodes (see NodePropagation) ...
+JUDGED_AFTER_NODES = 200
+#: ... and kept if it proved a node infeasible or fixed at least this many integer bounds
+#: per node on average.
+KEPT_FIXINGS_PER_NODE = 2.0
 
 
 def _ranges(starts: np.ndarray, lengths: np.ndarray) -> np.ndarray:
@@ -68,6 +73,41 @@ class Propagated:
     box: tuple[np.ndarray, np.ndarray] | None = None
     """Every column's propagated bounds, continuous ones included: valid for any sub-box,
     so a child node can start its propagation from it (``run(..., start=box)``)."""
+
+
+class NodePropagation:
+    """Whether the search propagates at its nodes: the rule that switches it off where it
+    does not pay.
+
+    Propagation costs about as much as a node's LP on small models. It pays when it proves
+    nodes infeasible without their LP, or fixes many integer columns (the region booleans of
+    a piecewise-linear approximation, which the LP would leave fractional). On a covering
+    model (MIPLIB stein27) or a network design with general integers (bell3a) it proves
+    nothing infeasible and fixes about one column per node, which the LP finds for itself:
+    the tree is the same without it. So the first :data:`JUDGED_AFTER_NODES` nodes are
+    propagated and counted; after them propagation goes on only if it proved a node
+    infeasible or fixed :data:`KEPT_FIXINGS_PER_NODE` integer bounds per node or more. The
+    root's propagation and the dives' are not affected.
+    """
+
+    def __init__(self) -> None:
+        self.nodes = 0
+        self.infeasible = 0
+        self.fixings = 0
+        self.on = True
+
+    def wanted(self) -> bool:
+        """Whether to propagate at the next node."""
+        return self.on
+
+    def record(self, infeasible: bool, fixings: int) -> None:
+        """Count one propagated node; judge once JUDGED_AFTER_NODES are counted."""
+        self.nodes += 1
+        self.infeasible += int(infeasible)
+        self.fixings += fixings
+        if self.nodes == JUDGED_AFTER_NODES:
+            self.on = (self.infeasible > 0
+                       or self.fixings >= KEPT_FIXINGS_PER_NODE * self.nodes)
 
 
 class Propagator:

@@ -20,7 +20,7 @@ from .branching import Brancher, Decision
 from .heuristics import DIVE_EVERY_NODES, DIVE_SHARE, HeuristicResult, Heuristics
 from .options import BnbOptions
 from .problem import Problem
-from .propagate import Propagator
+from .propagate import NodePropagation, Propagator
 from .redcost import tighten
 from .report import EventLog, Progress
 from .tree import Node, NodeQueue
@@ -88,6 +88,7 @@ class Search:
         self.brancher = Brancher(problem, options.branching, options.one_hot, options.int_tol)
         self.heur = Heuristics(problem, relaxation, options.int_tol, options.feas_tol)
         self.propagator = Propagator(problem, options.feas_tol) if options.propagate else None
+        self.node_propagation = NodePropagation()
         # Each dive fixing is propagated: a component chosen fixes the booleans that follow
         # from it without an LP each, and on MIPLIB gt2 the propagated dive finds the
         # incumbent that closes the tree in 116 nodes (46,695 without; bell3a pays 8 % more).
@@ -315,10 +316,11 @@ class Search:
         self.stats["max_depth"] = max(self.stats["max_depth"], node.depth)
         lower, upper = node.bounds(self.p.lower, self.p.upper)
         box = None
-        if self.propagator is not None:
+        if self.propagator is not None and (node.id == 0 or self.node_propagation.wanted()):
             pr = self.propagator.run(lower, upper, node.prop_start)
             node.prop_start = None
             box = pr.box
+            self.node_propagation.record(pr.infeasible, int(pr.cols.size))
             if pr.infeasible:
                 self.stats["infeasible"] += 1
                 self.stats["propagation_infeasible"] += 1
@@ -491,6 +493,7 @@ class Search:
             one_hot_groups=len(self.p.groups),
             dive_lp_solves=self.heur.dive_lps,
             strong_branch_lp_solves=self.brancher.strong_probes,
+            node_propagation_stopped=int(not self.node_propagation.on),
             open_nodes=len(self.queue),
         )
         if self.o.pool_rel_tol is not None and self.inc_x is not None:
