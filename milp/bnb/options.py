@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field, fields
 from pathlib import Path
@@ -144,6 +145,7 @@ class BnbOptions:
         validate(self)
 
 
+@functools.cache
 def default_backend() -> str:
     """``highspy`` (warm-started, ~5× faster per LP; see benchmarks/README.md) when that
     package is installed (the ``dev`` extra), else ``linprog`` (scipy alone)."""
@@ -152,6 +154,11 @@ def default_backend() -> str:
     except ImportError:
         return "linprog"
     return "highspy"
+
+
+# Decided (and highspy imported) with this module, not inside the first solve of a process,
+# whose time (`multicopter optimize`'s `seconds`) would hold the import.
+default_backend()
 
 
 def validate(o: BnbOptions) -> None:
