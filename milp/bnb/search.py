@@ -20,14 +20,17 @@ from .branching import Brancher, Decision
 from .heuristics import DIVE_EVERY_NODES, DIVE_SHARE, HeuristicResult, Heuristics
 from .options import BnbOptions
 from .problem import Problem
-from .propagate import Propagator
+from .propagate import NodePropagation, Propagator
 from .record import TreeRecorder
+from .redcost import tighten
 from .report import EventLog, Progress
 from .tree import Node, NodeQueue
 
 #: Children inherit their parent's propagated box (see Propagator.run's ``start``) while
-#: fewer nodes than this are open; beyond, they propagate from their own bounds.
-PROPAGATION_BOXES_MAX_OPEN = 2000
+#: the open nodes hold fewer bounds than this (two siblings share one box of 2·n floats);
+#: beyond, they propagate from their own bounds, all rows again. A budget in floats, not
+#: in nodes: on a small model a tree of many thousand open nodes keeps its boxes.
+PROPAGATION_BOX_FLOATS = 2**23
 
 
 @dataclass
@@ -90,6 +93,7 @@ class Search:
         self.brancher = Brancher(problem, options.branching, options.one_hot, options.int_tol)
         self.heur = Heuristics(problem, relaxation, options.int_tol, options.feas_tol)
         self.propagator = Propagator(problem, options.feas_tol) if options.propagate else None
+        self.node_propagation = NodePropagation()
         # Each dive fixing is propagated: a component chosen fixes the booleans that follow
         # from it without an LP each, and on MIPLIB gt2 the propagated dive finds the
         # incumbent that closes the tree in 116 nodes (46,695 without; bell3a pays 8 % more).
@@ -321,10 +325,11 @@ class Search:
         self.stats["max_depth"] = max(self.stats["max_depth"], node.depth)
         lower, upper = node.bounds(self.p.lower, self.p.upper)
         box = None
-        if self.propagator is not None:
+        if self.propagator is not None and (node.id == 0 or self.node_propagation.wanted()):
             pr = self.propagator.run(lower, upper, node.prop_start)
             node.prop_start = None
             box = pr.box
+            self.node_propagation.record(pr.infeasible, int(pr.cols.size))
             if pr.infeasible:
                 self.stats["infeasible"] += 1
                 self.stats["propagation_infeasible"] += 1
@@ -387,50 +392,32 @@ class Search:
         self._branch(node, decision, bound, rel, box)
         return None
 
+    def _threshold(self) -> float:
+        """Points of value below this are the ones still wanted (reduced-cost fixing's T):
+        the cutoff, or for an integral objective midway to the next integer below."""
+        if self.p.integral_objective and self.o.pool_rel_tol is None:
+            return self.inc_value - 0.5
+        return self.cutoff()
+
     def _reduced_cost_fixing(
         self, node: Node, rel: Relaxed, lower: np.ndarray, upper: np.ndarray
     ) -> None:
-        """Tighten integer columns that cannot move off their bound without passing the cutoff.
+        """Tighten integer columns that cannot move off their bound without passing the cutoff
+        (:mod:`milp.bnb.redcost`, on this node's LP).
 
-        LP duality: moving a nonbasic column t units off its bound raises the
-        LP value by at least ``|d_j|·t`` (d_j its reduced cost), so within
-        this node no point with ``x_j`` beyond ``bound + (T − z)/|d_j|`` has
-        value below T. T is the cutoff (for an integral objective, midway to
-        the next integer). The changes are added to the node, so all its
-        descendants inherit them; at the root they hold for the whole tree.
-        The least value of what was cut off joins the closed bound.
+        The changes are added to the node, so all its descendants inherit them; at the root
+        they hold for the whole tree. The least value of what was cut off joins the closed
+        bound.
         """
-        z = rel.bound
-        integral = self.p.integral_objective and self.o.pool_rel_tol is None
-        T = self.inc_value - 0.5 if integral else self.cutoff()
-        room = T - z
-        if not room > 0:
+        t = tighten(rel.bound, rel.reduced_costs, rel.x, lower, upper, self.p.int_idx,
+                    self._threshold())
+        if t is None:
             return
-        ints = self.p.int_idx
-        d = rel.reduced_costs[ints]
-        x = rel.x[ints]
-        lo, hi = lower[ints], upper[ints]
-        tol = 1e-7
-        at_lo = (d > tol) & (np.abs(x - lo) <= 1e-9) & (hi > lo)
-        at_hi = (d < -tol) & (np.abs(x - hi) <= 1e-9) & (hi > lo)
-        if not (at_lo.any() or at_hi.any()):
-            return
-        with np.errstate(divide="ignore", invalid="ignore"):  # inf − inf where not used
-            steps = np.floor(room / np.abs(d) + 1e-9)
-            new_hi = np.where(at_lo, lo + steps, hi)
-            new_lo = np.where(at_hi, hi - steps, lo)
-        tighter = (new_hi < hi) | (new_lo > lo)
-        if not tighter.any():
-            return
-        k = np.flatnonzero(tighter)
-        cols = ints[k]
-        # What was cut off: at least z + |d_j|·(steps + 1) for each column.
-        cut_value = float(np.min(z + np.abs(d[k]) * (steps[k] + 1.0)))
-        self.closed_bound = min(self.closed_bound, self.p.round_bound(cut_value))
-        self._add_changes(node, cols, new_lo[k], new_hi[k])
-        lower[cols] = new_lo[k]
-        upper[cols] = new_hi[k]
-        self.stats["reduced_cost_fixings"] += int(k.size)
+        self.closed_bound = min(self.closed_bound, self.p.round_bound(t.cut_value))
+        self._add_changes(node, t.cols, t.lower, t.upper)
+        lower[t.cols] = t.lower
+        upper[t.cols] = t.upper
+        self.stats["reduced_cost_fixings"] += int(t.cols.size)
 
     @staticmethod
     def _add_changes(node: Node, cols: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> None:
@@ -483,8 +470,8 @@ class Search:
         self._log("branched", node, bound, rel.value, decision.label)
         if self.tree is not None:
             self.tree.branched(node, decision)
-        if len(self.queue) > PROPAGATION_BOXES_MAX_OPEN:
-            box = None  # each open pair of siblings would keep two arrays of n bounds
+        if len(self.queue) * self.p.n > PROPAGATION_BOX_FLOATS:
+            box = None
         children = [
             Node(
                 self.next_id + k,
@@ -521,6 +508,7 @@ class Search:
             one_hot_groups=len(self.p.groups),
             dive_lp_solves=self.heur.dive_lps,
             strong_branch_lp_solves=self.brancher.strong_probes,
+            node_propagation_stopped=int(not self.node_propagation.on),
             open_nodes=len(self.queue),
         )
         if self.o.pool_rel_tol is not None and self.inc_x is not None:
