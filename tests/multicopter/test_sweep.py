@@ -152,7 +152,7 @@ def test_text_tables_name_the_components(capsys):
     assert "flight time [min]" in out and "components:" in out
     assert f"propeller 4: {PAPER.propeller(4).name}" in out
     assert main(["pareto", "--objectives", "flight-time", "price", "--actuators", "4",
-                 "--solver", "oracle", "--quiet"]) == 0
+                 "--solver", "enumerate", "--quiet"]) == 0
     out = capsys.readouterr().out
     legend = out[out.index("components:"):].splitlines()
     assert f"  motor 1: {PAPER.motor(1).name}" in legend
