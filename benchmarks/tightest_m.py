@@ -16,12 +16,10 @@ import statistics
 import time
 from typing import Any
 
-import numpy as np
-import scipy.sparse as sp
 from tabulate import tabulate
 
 from milp.bigm import tighten_big_m
-from milp.oracle import solver_output_to_stderr
+from milp.oracle import highspy_lp, solver_output_to_stderr
 from multicopter.assumptions import paper_assumptions
 from multicopter.catalog import paper_catalog
 from multicopter.formulation import TEST_CASES, Spec, build
@@ -39,22 +37,7 @@ def highs_solve(form: Any) -> tuple[str, float, int, float]:
         h.setOptionValue("output_flag", False)
         h.setOptionValue("mip_rel_gap", 0.0)
         h.setOptionValue("threads", 1)
-        lp = highspy.HighsLp()
-        lp.num_col_, lp.num_row_ = form.n, form.m
-        lp.col_cost_ = np.asarray(c, dtype=float)
-        lp.col_lower_ = np.asarray(form.col_lower, dtype=float)
-        lp.col_upper_ = np.asarray(form.col_upper, dtype=float)
-        lp.row_lower_ = np.asarray(form.row_lower, dtype=float)
-        lp.row_upper_ = np.asarray(form.row_upper, dtype=float)
-        csc = sp.csc_matrix(form.A)
-        csc.sort_indices()
-        lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
-        lp.a_matrix_.start_ = csc.indptr.astype(np.int32)
-        lp.a_matrix_.index_ = csc.indices.astype(np.int32)
-        lp.a_matrix_.value_ = csc.data.astype(float)
-        lp.integrality_ = [highspy.HighsVarType.kInteger if k else
-                           highspy.HighsVarType.kContinuous for k in form.integrality]
-        h.passModel(lp)
+        h.passModel(highspy_lp(form, c))
         h.run()
     seconds = time.perf_counter() - start
     info = h.getInfo()

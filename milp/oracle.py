@@ -22,7 +22,7 @@ import scipy.sparse as sp
 from scipy.optimize import Bounds, LinearConstraint, milp
 
 from .errors import ModelError, SolverError
-from .model import Model
+from .model import MatrixForm, Model
 from .result import SolveResult, relative_gap
 
 
@@ -192,6 +192,29 @@ def highspy_available() -> bool:
     return True
 
 
+def highspy_lp(mf: MatrixForm, cost: np.ndarray) -> Any:
+    """A :class:`milp.model.MatrixForm` as a ``highspy.HighsLp`` (columns, rows, integrality)
+    with the given cost vector (minimised)."""
+    import highspy
+
+    lp = highspy.HighsLp()
+    lp.num_col_, lp.num_row_ = mf.n, mf.m
+    lp.col_cost_ = np.asarray(cost, dtype=float)
+    lp.col_lower_ = np.asarray(mf.col_lower, dtype=float)
+    lp.col_upper_ = np.asarray(mf.col_upper, dtype=float)
+    lp.row_lower_ = np.asarray(mf.row_lower, dtype=float)
+    lp.row_upper_ = np.asarray(mf.row_upper, dtype=float)
+    csc = sp.csc_matrix(mf.A)
+    csc.sort_indices()
+    lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
+    lp.a_matrix_.start_ = csc.indptr.astype(np.int32)
+    lp.a_matrix_.index_ = csc.indices.astype(np.int32)
+    lp.a_matrix_.value_ = csc.data.astype(float)
+    lp.integrality_ = [highspy.HighsVarType.kInteger if k else highspy.HighsVarType.kContinuous
+                       for k in mf.integrality]
+    return lp
+
+
 def solve_highspy(model: Model, *, time_limit: float | None = None) -> SolveResult:
     """Solve a MILP with ``highspy``'s MIP solver called directly, ``mip_rel_gap = 0``.
 
@@ -227,23 +250,7 @@ def solve_highspy(model: Model, *, time_limit: float | None = None) -> SolveResu
             h.setOptionValue("mip_rel_gap", 0.0)
             if limit is not None:
                 h.setOptionValue("time_limit", max(float(limit), 1e-3))
-            lp = highspy.HighsLp()
-            lp.num_col_, lp.num_row_ = mf.n, mf.m
-            lp.col_cost_ = np.asarray(cost, dtype=float)
-            lp.col_lower_ = np.asarray(mf.col_lower, dtype=float)
-            lp.col_upper_ = np.asarray(mf.col_upper, dtype=float)
-            lp.row_lower_ = np.asarray(mf.row_lower, dtype=float)
-            lp.row_upper_ = np.asarray(mf.row_upper, dtype=float)
-            csc = sp.csc_matrix(mf.A)
-            csc.sort_indices()
-            lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
-            lp.a_matrix_.start_ = csc.indptr.astype(np.int32)
-            lp.a_matrix_.index_ = csc.indices.astype(np.int32)
-            lp.a_matrix_.value_ = csc.data.astype(float)
-            lp.integrality_ = [
-                highspy.HighsVarType.kInteger if k else highspy.HighsVarType.kContinuous
-                for k in mf.integrality
-            ]
+            lp = highspy_lp(mf, cost)
             if h.passModel(lp) == highspy.HighsStatus.kError:
                 raise SolverError("highspy refused the model (passModel returned an error)")
             h.run()
