@@ -69,6 +69,11 @@ BOUND_SAFETY = 1e-9
 through rows that hold to 1e-9 is exact only to about that)."""
 
 
+def safe_bound(bound: float) -> float:
+    """A MILP's bound less :data:`BOUND_SAFETY` (relative); an infinite bound as it is."""
+    return bound - BOUND_SAFETY * max(1.0, abs(bound)) if math.isfinite(bound) else bound
+
+
 @dataclass(frozen=True)
 class Certificate:
     """How close a reported design is, provably, to the exact optimum.
@@ -375,9 +380,7 @@ def _solve_designs(catalog: Catalog, assumptions: Assumptions, spec: Spec, solve
     design = reported_among_ties(tied)
     point = evaluate(catalog, assumptions, *design, spec.n_actuators, spec.payload_kg)
     exact = objective(spec.objective).value(point) * OBJECTIVE_UNITS[spec.objective][0]
-    bound = res.bound if math.isfinite(res.bound) else -math.inf
-    if math.isfinite(bound):
-        bound -= BOUND_SAFETY * max(1.0, abs(bound))
+    bound = safe_bound(res.bound) if math.isfinite(res.bound) else -math.inf
     certificate = Certificate.of(exact, bound, "the MILP's bound; the designs layout holds "
                                  "every design's exact objective")
     return DesignResult(spec, solver, res.status, design, res.objective, point,
@@ -424,9 +427,7 @@ def _certificate(form: Formulation, res: SolveResult, exact_objective: float, ca
                  assumptions: Assumptions, spec: Spec, solver: str,
                  options: dict[str, Any]) -> Certificate:
     """The bound on the exact optimum behind a MILP's answer (see the module docstring)."""
-    milp_bound = res.bound
-    if math.isfinite(milp_bound):
-        milp_bound -= BOUND_SAFETY * max(1.0, abs(milp_bound))
+    milp_bound = safe_bound(res.bound)
     if form.exact_at_designs:
         return Certificate.of(exact_objective, milp_bound,
                               f"the MILP's bound; the {spec.layout} layout is exact at every "

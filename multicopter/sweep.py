@@ -39,12 +39,12 @@ from .errors import UserInputError
 from .formulation import OBJECTIVE_UNITS, OBJECTIVES, Formulation, Spec, build
 from .limit_checks import admissible_designs
 from .optimize import (
-    BOUND_SAFETY,
     SOLVERS,
     Certificate,
     DesignResult,
     _solve_model,
     reported_among_ties,
+    safe_bound,
     solve_design,
 )
 from .parallel import Failed, Problem, run_all
@@ -558,8 +558,8 @@ def _front_certificate(form: Formulation, first: Any, point: DesignPoint,
     """The certificate of one front point: its exact f₁ against the bound of the step that
     minimised f₁ under the ε-row (see :class:`ParetoPoint`)."""
     exact_f1 = objective(objectives[0]).value(point) * OBJECTIVE_UNITS[objectives[0]][0]
-    bound = min(first.bound, first.objective) if math.isfinite(first.bound) else first.objective
-    bound -= BOUND_SAFETY * max(1.0, abs(bound))
+    bound = safe_bound(min(first.bound, first.objective) if math.isfinite(first.bound)
+                       else first.objective)
     if form.exact_at_designs:
         return Certificate.of(exact_f1, bound, "the ε-constraint MILP's bound on "
                               f"{objectives[0]}; the {form.spec.layout} layout is exact at every "
