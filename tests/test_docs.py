@@ -3,7 +3,7 @@
 The pages are doctests: each block is a ``pycon`` block of ``>>>`` examples whose expected
 output is what running it printed (``...`` stands for what varies between runs: a time, a
 temporary path). A page with a block of another kind would have code nobody runs, so that
-fails too.
+fails too. ``docs/update_outputs.py`` rewrites a page's outputs after a change.
 """
 
 from __future__ import annotations
