@@ -388,7 +388,7 @@ class HighsBackend:
             # region booleans with it) is solved faster cold, by HiGHS's presolve, which
             # removes the fixed columns first.
             fixed = lower == upper
-            stale = int(np.count_nonzero(warm.basic_columns(self._hs) & fixed))
+            stale = int(np.count_nonzero(fixed[warm.basic_columns(self._hs)]))
             if stale > COLD_START_SHARE * (self.data.n + self.data.m) or (
                 stale >= COLD_START_STALE_MIN
                 and np.count_nonzero(fixed) >= COLD_START_FIXED_SHARE * self.data.n
@@ -441,7 +441,9 @@ class HighsBackend:
             return LPResult(status, iterations=iters)
         sol = h.getSolution()
         x = np.asarray(sol.col_value, dtype=float)
-        token = _HighsWarm(h.getBasis(), self.data.m)
+        ok, basic = h.getBasicVariables()
+        token = _HighsWarm(h.getBasis(), self.data.m,
+                           basic[basic >= 0] if ok == self._hs.HighsStatus.kOk else None)
         self._current_warm = token
         return LPResult(
             "optimal",
@@ -559,20 +561,27 @@ class Tableau:
 
 class _HighsWarm:
     """The highspy backend's warm token: a basis, the number of rows it was made for, and
-    (computed on first use) which columns it holds basic."""
+    which columns it holds basic.
+
+    The basic columns are read when the token is made, from HiGHS's list of basic variables
+    (a numpy array, ~20 µs); reading them later from ``basis.col_status`` would convert the
+    whole status vector to Python enums (~400 µs on a model of 400 columns), once per node
+    of a best-bound search.
+    """
 
     __slots__ = ("basis", "rows", "padded", "_basic")
 
-    def __init__(self, basis: Any, rows: int):
+    def __init__(self, basis: Any, rows: int, basic_columns: np.ndarray | None = None):
         self.basis = basis
         self.rows = rows
         self.padded: tuple[int, Any] | None = None
-        self._basic: np.ndarray | None = None
+        self._basic = basic_columns
 
     def basic_columns(self, highspy: Any) -> np.ndarray:
-        """A boolean mask of the basic columns."""
+        """The indices of the basic columns."""
         if self._basic is None:
-            self._basic = np.array(self.basis.col_status) == highspy.HighsBasisStatus.kBasic
+            status = np.array(self.basis.col_status) == highspy.HighsBasisStatus.kBasic
+            self._basic = np.flatnonzero(status)
         return self._basic
 
 

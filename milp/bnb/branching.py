@@ -119,8 +119,11 @@ class Brancher:
         upper: np.ndarray,
         value: float,
         probe: Probe | None = None,
+        fractional: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> Decision | None:
         """The branching at a node with relaxation point ``x``; None if x is integral.
+
+        ``fractional`` is :meth:`fractional` of ``x`` when the caller has it already.
 
         A one-hot group with a positive branching priority
         (:meth:`milp.model.Model.add_column`) is split while it has two free
@@ -135,7 +138,7 @@ class Brancher:
         solved, the gains recorded); a child found infeasible makes its column
         the choice at once, since one side of it is then free.
         """
-        cols, f = self.fractional(x)
+        cols, f = self.fractional(x) if fractional is None else fractional
         if cols.size == 0:
             return None
         if self.one_hot and self.group_priority.size and self.group_priority.max() > 0:

@@ -66,6 +66,8 @@ class Heuristics:
     def rounding(self, x: np.ndarray) -> HeuristicResult:
         """Simple rounding of the relaxation point (no LP)."""
         y = self.rounded(x)
+        if self.p.misses_a_row(y, self.feas_tol):  # how it usually fails, found cheaply
+            return HeuristicResult(None, 0, "rounding")
         return HeuristicResult(self.checked(y), 0, "rounding")
 
     def fix_and_solve(self, x: np.ndarray, time_limit: float | None) -> HeuristicResult:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -171,21 +172,35 @@ class Problem:
             v += float(x @ (self.data.Q @ x))
         return v
 
+    def _model_rows(self) -> tuple[Any, np.ndarray, np.ndarray]:
+        """The model's rows (the cuts appended after them left out): A, lower, upper."""
+        d = self.data
+        k = d.m if self.model_rows is None else self.model_rows
+        if k == d.m:
+            return d.A, d.row_lower, d.row_upper
+        cached = self.__dict__.get("_model_A")  # sliced once per data
+        if cached is None or cached[0] is not d.A:
+            cached = self.__dict__["_model_A"] = (d.A, d.A[:k])
+        return cached[1], d.row_lower[:k], d.row_upper[:k]
+
     def feasible(self, x: np.ndarray, tol: float, int_tol: float = INT_TOL) -> bool:
         """Whether x is a point of the model: its rows and column bounds hold within ``tol``
         and its integer columns are integral within ``int_tol`` (the rule of
         :mod:`milp.feasibility`, absolute). Every incumbent the search accepts passes here."""
-        d = self.data
-        k = d.m if self.model_rows is None else self.model_rows
-        if k == d.m:
-            A = d.A
-        else:  # the model's rows without the cuts, sliced once per data
-            cached = self.__dict__.get("_model_A")
-            if cached is None or cached[0] is not d.A:
-                cached = self.__dict__["_model_A"] = (d.A, d.A[:k])
-            A = cached[1]
-        return is_feasible(A, d.row_lower[:k], d.row_upper[:k], self.model_lower,
+        A, row_lower, row_upper = self._model_rows()
+        return is_feasible(A, row_lower, row_upper, self.model_lower,
                            self.model_upper, x, tol, self.int_idx, int_tol)
+
+    def misses_a_row(self, x: np.ndarray, tol: float) -> bool:
+        """Whether some model row's activity leaves its bounds by more than ``tol`` at x.
+
+        The row part of :meth:`feasible` in three array operations: a quick rejection for
+        heuristics that try a point at every node (True means :meth:`feasible` is False;
+        False proves nothing).
+        """
+        A, row_lower, row_upper = self._model_rows()
+        ax = A @ x
+        return bool((ax > row_upper + tol).any() or (ax < row_lower - tol).any())
 
     def round_bound(self, bound: float) -> float:
         """A node bound, rounded up to the next integer when the objective is integral.

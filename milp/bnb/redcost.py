@@ -66,10 +66,17 @@ def tighten(
     if not room > 0:
         return None
     d = reduced_costs[cols]
-    xc = x[cols]
     lo, hi = lower[cols], upper[cols]
-    at_lo = (d > DUAL_TOL) & (np.abs(xc - lo) <= AT_BOUND_TOL) & (hi > lo)
-    at_hi = (d < -DUAL_TOL) & (np.abs(xc - hi) <= AT_BOUND_TOL) & (hi > lo)
+    # Only a column that |d_j| says cannot cross its whole range can tighten (|d_j|·0 and
+    # |d_j|·inf are nan or inf: no, and maybe): most columns are left after this one test.
+    with np.errstate(invalid="ignore"):
+        k = np.flatnonzero(np.abs(d) * (hi - lo) > room)
+    if k.size == 0:
+        return None
+    cols, d, lo, hi = cols[k], d[k], lo[k], hi[k]
+    xc = x[cols]
+    at_lo = (d > DUAL_TOL) & (np.abs(xc - lo) <= AT_BOUND_TOL)
+    at_hi = (d < -DUAL_TOL) & (np.abs(xc - hi) <= AT_BOUND_TOL)
     if not (at_lo.any() or at_hi.any()):
         return None
     with np.errstate(divide="ignore", invalid="ignore"):  # inf − inf where not used

@@ -26,10 +26,12 @@ from .redcost import tighten
 from .report import EventLog, Progress
 from .tree import Node, NodeQueue
 
-#: Children inherit their parent's propagated box (see Propagator.run's ``start``) while
+#: Children inherit their parent's propagated box (see Propagator.run's ``start``) and its
+#: final bounds (:attr:`Node.base`, read instead of replaying the path from the root) while
 #: the open nodes hold fewer bounds than this (two siblings share one box of 2·n floats);
-#: beyond, they propagate from their own bounds, all rows again. A budget in floats, not
-#: in nodes: on a small model a tree of many thousand open nodes keeps its boxes.
+#: beyond, they propagate from their own bounds, all rows again, and replay their path. A
+#: budget in floats, not in nodes: on a small model a tree of many thousand open nodes
+#: keeps its boxes.
 PROPAGATION_BOX_FLOATS = 2**23
 
 
@@ -370,14 +372,15 @@ class Search:
         if bound >= self.cutoff():
             self._prune(node, bound)
             return None
-        if self.brancher.fractional(rel.x)[0].size == 0:
+        fractional = self.brancher.fractional(rel.x)
+        if fractional[0].size == 0:
             self._close_integral(node, rel, bound)
             if self.o.pool_rel_tol is not None and bound < self.cutoff():
                 # A pool wants the other integer points of this node too: split an undecided
                 # one-hot group (alternatives of other integer columns are not enumerated).
                 decision = self.brancher.unfixed_group_decision(rel.x, upper)
                 if decision is not None:
-                    self._branch(node, decision, bound, rel, box)
+                    self._branch(node, decision, bound, rel, box, (lower, upper))
             return None
         if self.o.heuristics:
             self._run_heuristics(node, rel, lower, upper)
@@ -387,9 +390,9 @@ class Search:
         if self.o.reduced_cost_fixing and rel.reduced_costs is not None and self.inc_x is not None:
             self._reduced_cost_fixing(node, rel, lower, upper)
         decision = self.brancher.select(
-            rel.x, lower, upper, rel.value, self._prober(lower, upper, rel)
+            rel.x, lower, upper, rel.value, self._prober(lower, upper, rel), fractional
         )
-        self._branch(node, decision, bound, rel, box)
+        self._branch(node, decision, bound, rel, box, (lower, upper))
         return None
 
     def _threshold(self) -> float:
@@ -466,12 +469,14 @@ class Search:
         bound: float,
         rel: Relaxed,
         box: tuple[np.ndarray, np.ndarray] | None = None,
+        base: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> None:
+        """Push the decision's children; ``base`` is this node's final bounds."""
         self._log("branched", node, bound, rel.value, decision.label)
         if self.tree is not None:
             self.tree.branched(node, decision)
         if len(self.queue) * self.p.n > PROPAGATION_BOX_FLOATS:
-            box = None
+            box = base = None
         children = [
             Node(
                 self.next_id + k,
@@ -486,6 +491,7 @@ class Search:
                 rel.warm,
                 ch.pc,
                 box,
+                base,
             )
             for k, ch in enumerate(decision.children)
         ]

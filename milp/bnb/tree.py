@@ -35,6 +35,10 @@ class Node:
     prop_start : (ndarray, ndarray) or None
         The parent's propagated box (continuous columns included), where this
         node's propagation starts; dropped once the node is processed.
+    base : (ndarray, ndarray) or None
+        The parent's own bounds as it ended (every change on the path, its own
+        included): with it, :meth:`bounds` applies this node's changes to it instead of
+        replaying the whole path. Shared by siblings; dropped once read.
     """
 
     id: int
@@ -49,11 +53,22 @@ class Node:
     warm: Any = None
     pc: tuple[int, int, float, float] | None = None
     prop_start: tuple[np.ndarray, np.ndarray] | None = None
+    base: tuple[np.ndarray, np.ndarray] | None = None
 
     def bounds(
         self, root_lower: np.ndarray, root_upper: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
-        """The node's column bounds: the root's, tightened by every change on the path."""
+        """The node's column bounds: the root's, tightened by every change on the path.
+
+        Fresh arrays, the caller's to change.
+        """
+        if self.base is not None:
+            lower, upper = self.base[0].copy(), self.base[1].copy()
+            self.base = None  # the parent's arrays live on only while a child needs them
+            if self.chg_idx.size:
+                np.maximum.at(lower, self.chg_idx, self.chg_lower)
+                np.minimum.at(upper, self.chg_idx, self.chg_upper)
+            return lower, upper
         idx, lo, hi = [], [], []
         node: Node | None = self
         while node is not None:
