@@ -298,6 +298,10 @@ COLD_START_SHARE = 0.02
 #: of the LP that a cold solve costs less than the warm pivots (see HighsBackend.solve).
 COLD_START_STALE_MIN = 8
 COLD_START_FIXED_SHARE = 0.25
+#: ... but never for an LP of fewer than this many columns + rows: there a cold solve costs
+#: more pivots than the warm basis needs, and presolve has little to remove (MIPLIB p0201,
+#: 334: warm 13 pivots per node, cold 25 plus the presolve; the paper's models have 2,000+).
+COLD_START_MIN_SIZE = 1000
 
 
 class HighsBackend:
@@ -352,6 +356,7 @@ class HighsBackend:
         self._lower = np.array(data.col_lower, dtype=float)
         self._upper = np.array(data.col_upper, dtype=float)
         self._cost = np.array(data.cost, dtype=float)
+        self._cost_is_data = True  # the object's costs are data.cost
         self._current_warm: Any = None
         self._time_limit_set = math.inf
         ms = highspy.HighsModelStatus
@@ -382,7 +387,8 @@ class HighsBackend:
         if strict:
             h.setOptionValue("primal_feasibility_tolerance", STRICT_PRIMAL_TOLERANCE)
         changed = np.flatnonzero((lower != self._lower) | (upper != self._upper))
-        if warm is not None and warm is not self._current_warm:
+        if (warm is not None and warm is not self._current_warm
+                and self.data.n + self.data.m >= COLD_START_MIN_SIZE):
             # Each basic column that this box fixes costs the dual simplex about one pivot
             # from the warm basis; a node that fixes many (a component chosen, hundreds of
             # region booleans with it) is solved faster cold, by HiGHS's presolve, which
@@ -403,10 +409,12 @@ class HighsBackend:
             self._lower[changed] = lower[changed]
             self._upper[changed] = upper[changed]
         want_cost = self.data.cost if cost is None else cost
-        dc = np.flatnonzero(want_cost != self._cost)
-        if dc.size:
-            h.changeColsCost(int(dc.size), dc.astype(np.int32), want_cost[dc])
-            self._cost[dc] = want_cost[dc]
+        if cost is not None or not self._cost_is_data:  # else the object has the model's
+            dc = np.flatnonzero(want_cost != self._cost)
+            if dc.size:
+                h.changeColsCost(int(dc.size), dc.astype(np.int32), want_cost[dc])
+                self._cost[dc] = want_cost[dc]
+            self._cost_is_data = cost is None
         if warm is not None and warm is not self._current_warm:
             h.setBasis(self._fitted(warm))
         # HiGHS's time_limit counts the object's whole run time, not this call's.

@@ -55,7 +55,7 @@ class Heuristics:
 
     def rounded(self, x: np.ndarray) -> np.ndarray:
         """x with integer columns rounded and every column clipped to the root box."""
-        y = np.clip(x, self.p.lower, self.p.upper)
+        y = np.minimum(np.maximum(x, self.p.lower), self.p.upper)  # np.clip, without its wrapper
         y[self.p.int_idx] = np.round(y[self.p.int_idx]) + 0.0  # no -0.0
         return y
 

@@ -13,6 +13,9 @@ from ..feasibility import INT_TOL, is_feasible
 from ..model import Model
 from ..relax import LPData
 
+#: :meth:`Problem.misses_a_row` multiplies by a dense copy of the rows up to this many
+#: entries (m·n), by the sparse rows beyond.
+DENSE_ROW_TEST_ENTRIES = 50_000
 #: Rows whose scaled coefficients or sides reach this magnitude, and columns whose bounds
 #: do, are left alone by the integer-row reasoning (milp.bnb.lattice): beyond it a float no
 #: longer holds every integer.
@@ -199,7 +202,15 @@ class Problem:
         False proves nothing).
         """
         A, row_lower, row_upper = self._model_rows()
-        ax = A @ x
+        if A.shape[0] * A.shape[1] <= DENSE_ROW_TEST_ENTRIES:
+            # On a small model a dense product costs a few µs, where scipy's sparse
+            # product spends more on its dispatch than on the arithmetic.
+            cached = self.__dict__.get("_dense_A")
+            if cached is None or cached[0] is not A:
+                cached = self.__dict__["_dense_A"] = (A, A.toarray())
+            ax = cached[1] @ x
+        else:
+            ax = A @ x
         return bool((ax > row_upper + tol).any() or (ax < row_lower - tol).any())
 
     def round_bound(self, bound: float) -> float:

@@ -67,10 +67,10 @@ def tighten(
         return None
     d = reduced_costs[cols]
     lo, hi = lower[cols], upper[cols]
-    # Only a column that |d_j| says cannot cross its whole range can tighten (|d_j|·0 and
-    # |d_j|·inf are nan or inf: no, and maybe): most columns are left after this one test.
-    with np.errstate(invalid="ignore"):
-        k = np.flatnonzero(np.abs(d) * (hi - lo) > room)
+    # Only a column that |d_j| says cannot cross its whole range can tighten: most columns
+    # are left after this one test. (An infinite range counts as 1e30, so that d_j = 0
+    # gives 0 rather than nan.)
+    k = np.flatnonzero(np.abs(d) * np.minimum(hi - lo, 1e30) > room)
     if k.size == 0:
         return None
     cols, d, lo, hi = cols[k], d[k], lo[k], hi[k]
@@ -79,12 +79,12 @@ def tighten(
     at_hi = (d < -DUAL_TOL) & (np.abs(xc - hi) <= AT_BOUND_TOL)
     if not (at_lo.any() or at_hi.any()):
         return None
-    with np.errstate(divide="ignore", invalid="ignore"):  # inf − inf where not used
-        steps = np.floor(room / np.abs(d) + 1e-9)
-        new_hi = np.where(at_lo, lo + steps, hi)
-        new_lo = np.where(at_hi, hi - steps, lo)
+    # |d| > 0 here; a bound the column sits at is finite, the other side stays as it was.
+    steps = np.floor(room / np.abs(d) + 1e-9)
+    new_hi = np.where(at_lo, lo + steps, hi)
+    new_lo = np.where(at_hi, hi - steps, lo)
     k = np.flatnonzero((new_hi < hi) | (new_lo > lo))
     if k.size == 0:
         return None
-    cut_value = float(np.min(value + np.abs(d[k]) * (steps[k] + 1.0)))
+    cut_value = float((value + np.abs(d[k]) * (steps[k] + 1.0)).min())
     return Tightening(cols[k], new_lo[k], new_hi[k], cut_value)

@@ -536,19 +536,16 @@ class _CountingHighs:
         return getattr(self._inner, name)
 
 
-def test_highspy_node_that_fixes_much_of_its_warm_basis_is_solved_cold_to_the_same_optimum():
-    """A child box that fixes >= COLD_START_STALE_MIN basic columns of the parent's basis while
-    a quarter of all columns are fixed goes cold (through HiGHS's presolve); one that fixes
-    few stays warm; both agree with a fresh backend."""
-    pytest.importorskip("highspy")
+def _cold_start_cases(mrows: int):
+    """A random LP of 60 columns and ``mrows`` rows on a counting highspy backend, its root
+    solve, and two child boxes: one that fixes COLD_START_STALE_MIN basic columns of the
+    root's basis with a quarter of all columns, one that fixes a single basic column."""
     import scipy.sparse as sp
 
     from milp import relax
 
     rng = np.random.default_rng(11)
-    # Many rows, so that the stale count stays under COLD_START_SHARE of columns + rows and
-    # only the fixed-share rule can send the child cold.
-    n, mrows = 60, 600
+    n = 60
     A = sp.csr_matrix(rng.random((mrows, n)) * (rng.random((mrows, n)) < 0.05))
     data = LPData(A, np.full(mrows, -np.inf), np.full(mrows, 10.0), -rng.random(n),
                   np.zeros(n), np.full(n, 100.0))
@@ -556,29 +553,56 @@ def test_highspy_node_that_fixes_much_of_its_warm_basis_is_solved_cold_to_the_sa
     counting = _CountingHighs(backend._h)
     backend._h = counting
     parent = backend.solve(data.col_lower, data.col_upper)
-    basic = np.flatnonzero(parent.warm.basic_columns(backend._hs))
+    basic = parent.warm.basic_columns(backend._hs)
     assert basic.size >= relax.COLD_START_STALE_MIN
-    cases = []
-    # Many basic columns fixed, with a quarter of all columns: cold.
     hi = data.col_upper.copy()
     nonbasic = np.setdiff1d(np.arange(n), basic)
     stale = basic[: relax.COLD_START_STALE_MIN]
     assert stale.size <= relax.COLD_START_SHARE * (n + mrows)
     hi[stale] = 0.0
     hi[nonbasic[: int(relax.COLD_START_FIXED_SHARE * n)]] = 0.0
-    cases.append((hi, True))
-    # One basic column fixed: warm.
-    hi = data.col_upper.copy()
-    hi[basic[0]] = 0.0
-    cases.append((hi, False))
-    for hi, cold in cases:
-        backend.solve(data.col_lower, data.col_upper)  # hold another basis than the parent's
-        before = counting.cleared
-        child = backend.solve(data.col_lower, hi, warm=parent.warm)
-        assert (counting.cleared > before) == cold
-        fresh = HighsBackend(data).solve(data.col_lower, hi)
-        assert child.status == fresh.status == "optimal"
-        assert child.objective == pytest.approx(fresh.objective, rel=1e-9, abs=1e-9)
+    one = data.col_upper.copy()
+    one[basic[0]] = 0.0
+    return data, backend, counting, parent, hi, one
+
+
+def _solve_child(data, backend, counting, parent, hi) -> bool:
+    """Solve the child box from the parent's basis; whether it went cold. Checks the optimum
+    against a fresh backend."""
+    backend.solve(data.col_lower, data.col_upper)  # hold another basis than the parent's
+    before = counting.cleared
+    child = backend.solve(data.col_lower, hi, warm=parent.warm)
+    fresh = HighsBackend(data).solve(data.col_lower, hi)
+    assert child.status == fresh.status == "optimal"
+    assert child.objective == pytest.approx(fresh.objective, rel=1e-9, abs=1e-9)
+    return counting.cleared > before
+
+
+def test_highspy_node_that_fixes_much_of_its_warm_basis_is_solved_cold_to_the_same_optimum():
+    """On an LP of COLD_START_MIN_SIZE columns + rows or more, a child box that fixes >=
+    COLD_START_STALE_MIN basic columns of the parent's basis while a quarter of all columns
+    are fixed goes cold (through HiGHS's presolve); one that fixes few stays warm; both agree
+    with a fresh backend."""
+    pytest.importorskip("highspy")
+    from milp import relax
+
+    # Many rows, so that the stale count stays under COLD_START_SHARE of columns + rows and
+    # only the fixed-share rule can send the child cold.
+    mrows = relax.COLD_START_MIN_SIZE
+    data, backend, counting, parent, many, one = _cold_start_cases(mrows)
+    assert _solve_child(data, backend, counting, parent, many)
+    assert not _solve_child(data, backend, counting, parent, one)
+
+
+def test_highspy_small_lp_stays_warm_whatever_its_node_fixes():
+    """Below COLD_START_MIN_SIZE columns + rows the same child box stays warm (same optimum)."""
+    pytest.importorskip("highspy")
+    from milp import relax
+
+    mrows = relax.COLD_START_MIN_SIZE // 2
+    data, backend, counting, parent, many, _one = _cold_start_cases(mrows)
+    assert data.n + data.m < relax.COLD_START_MIN_SIZE
+    assert not _solve_child(data, backend, counting, parent, many)
 
 
 def test_solution_pool_returns_every_tied_optimum():
