@@ -287,6 +287,12 @@ def _stdout_silenced() -> Any:
 
 #: The highspy backend's dual feasibility tolerance (see HighsBackend.__init__).
 DUAL_FEASIBILITY_TOLERANCE = 1e-9
+#: HiGHS's dual simplex pricing for the node LPs: 1 = Devex (HiGHS's default chooses dual
+#: steepest edge). A node restores its parent's basis and needs a few pivots; with steepest
+#: edge HiGHS first recomputes the edge weights of the restored basis, which costs more than
+#: those pivots (MIPLIB modglob: ~400 against ~250 µs per node LP). See benchmarks/README.md
+#: for what it did to the trees.
+DUAL_EDGE_WEIGHT_STRATEGY = 1
 #: HiGHS's primal feasibility tolerance, and the one of a ``strict`` solve (LPBackend.solve).
 DEFAULT_PRIMAL_TOLERANCE = 1e-7
 STRICT_PRIMAL_TOLERANCE = 1e-10
@@ -298,10 +304,6 @@ COLD_START_SHARE = 0.02
 #: of the LP that a cold solve costs less than the warm pivots (see HighsBackend.solve).
 COLD_START_STALE_MIN = 8
 COLD_START_FIXED_SHARE = 0.25
-#: ... but never for an LP of fewer than this many columns + rows: there a cold solve costs
-#: more pivots than the warm basis needs, and presolve has little to remove (MIPLIB p0201,
-#: 334: warm 13 pivots per node, cold 25 plus the presolve; the paper's models have 2,000+).
-COLD_START_MIN_SIZE = 1000
 
 
 class HighsBackend:
@@ -335,6 +337,7 @@ class HighsBackend:
         # simplex stop 0.16 % above the LP optimum (a paper model, flight time), which
         # would be an invalid node bound; 1e-9 costs no measurable time there.
         h.setOptionValue("dual_feasibility_tolerance", DUAL_FEASIBILITY_TOLERANCE)
+        h.setOptionValue("simplex_dual_edge_weight_strategy", DUAL_EDGE_WEIGHT_STRATEGY)
         lp = highspy.HighsLp()
         lp.num_col_ = data.n
         lp.num_row_ = data.m
@@ -387,8 +390,7 @@ class HighsBackend:
         if strict:
             h.setOptionValue("primal_feasibility_tolerance", STRICT_PRIMAL_TOLERANCE)
         changed = np.flatnonzero((lower != self._lower) | (upper != self._upper))
-        if (warm is not None and warm is not self._current_warm
-                and self.data.n + self.data.m >= COLD_START_MIN_SIZE):
+        if warm is not None and warm is not self._current_warm:
             # Each basic column that this box fixes costs the dual simplex about one pivot
             # from the warm basis; a node that fixes many (a component chosen, hundreds of
             # region booleans with it) is solved faster cold, by HiGHS's presolve, which

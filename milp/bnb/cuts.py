@@ -56,7 +56,7 @@ GOMORY_TRIAL = 10
 #: (relative); if all of them together raised it by less, they are all dropped.
 GOMORY_MIN_GAIN = 1e-6
 #: At most this many c-MIR cuts per round (:mod:`milp.bnb.mir`).
-MIR_PER_ROUND = 100
+MIR_PER_ROUND = 300
 #: The first c-MIR round tries this many base rows: a trial; if its cuts do not raise the
 #: root bound (GOMORY_MIN_GAIN), no more are separated and none is kept.
 MIR_TRIAL_ROWS = 10

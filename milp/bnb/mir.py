@@ -47,7 +47,7 @@ from .gomory import _cleaned
 #: Rows aggregated into one base inequality at most.
 MAX_AGGREGATION = 5
 #: At most this many base rows are tried per round (the tightest at the LP point first).
-MAX_BASE_ROWS = 200
+MAX_BASE_ROWS = 500
 #: β'/δ must have a fractional part in [MIN_FRACTION, 1 − MIN_FRACTION].
 MIN_FRACTION = 0.01
 #: ... and |β'/δ| at most this (a huge ratio rounds nothing but noise).

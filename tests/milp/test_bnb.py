@@ -579,30 +579,15 @@ def _solve_child(data, backend, counting, parent, hi) -> bool:
 
 
 def test_highspy_node_that_fixes_much_of_its_warm_basis_is_solved_cold_to_the_same_optimum():
-    """On an LP of COLD_START_MIN_SIZE columns + rows or more, a child box that fixes >=
-    COLD_START_STALE_MIN basic columns of the parent's basis while a quarter of all columns
-    are fixed goes cold (through HiGHS's presolve); one that fixes few stays warm; both agree
-    with a fresh backend."""
+    """A child box that fixes >= COLD_START_STALE_MIN basic columns of the parent's basis while
+    a quarter of all columns are fixed goes cold (through HiGHS's presolve); one that fixes
+    few stays warm; both agree with a fresh backend."""
     pytest.importorskip("highspy")
-    from milp import relax
-
     # Many rows, so that the stale count stays under COLD_START_SHARE of columns + rows and
     # only the fixed-share rule can send the child cold.
-    mrows = relax.COLD_START_MIN_SIZE
-    data, backend, counting, parent, many, one = _cold_start_cases(mrows)
+    data, backend, counting, parent, many, one = _cold_start_cases(600)
     assert _solve_child(data, backend, counting, parent, many)
     assert not _solve_child(data, backend, counting, parent, one)
-
-
-def test_highspy_small_lp_stays_warm_whatever_its_node_fixes():
-    """Below COLD_START_MIN_SIZE columns + rows the same child box stays warm (same optimum)."""
-    pytest.importorskip("highspy")
-    from milp import relax
-
-    mrows = relax.COLD_START_MIN_SIZE // 2
-    data, backend, counting, parent, many, _one = _cold_start_cases(mrows)
-    assert data.n + data.m < relax.COLD_START_MIN_SIZE
-    assert not _solve_child(data, backend, counting, parent, many)
 
 
 def test_solution_pool_returns_every_tied_optimum():
