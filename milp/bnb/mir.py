@@ -272,7 +272,7 @@ class MirSeparator:
         cont = ~self.is_int[cols]
         cj, aj = cols[cont], vals[cont]
         kind = self.sub_kind[cj]
-        if np.any(kind < 0):
+        if (kind < 0).any():
             return None  # a continuous column without a finite bound
         beta = rhs - float(aj @ self.sub_d[cj])
         c = np.where((kind == 0) | (kind == 2), aj, -aj)
@@ -282,8 +282,12 @@ class MirSeparator:
         ivals = np.concatenate([vals[~cont], aj[vb] * self.sub_v[cj[vb]]])
         if icols.size == 0:
             return None
-        ints, inverse = np.unique(icols, return_inverse=True)
-        g = np.bincount(inverse, ivals, ints.size)
+        if vb.any():  # a variable bound's binary may be a row column too: add them up
+            ints, inverse = np.unique(icols, return_inverse=True)
+            g = np.bincount(inverse, ivals, ints.size)
+        else:  # the row's own integers, each once: np.unique's order, without its work
+            order = np.argsort(icols)
+            ints, g = icols[order], ivals[order]
         nz = np.abs(g) > ZERO
         ints, g = ints[nz], g[nz]
         if ints.size == 0:
@@ -291,12 +295,12 @@ class MirSeparator:
         lo, hi, xi = lower[ints], upper[ints], x[ints]
         # Shift or complement each integer toward its nearer bound.
         comp = np.isfinite(hi) & (~np.isfinite(lo) | (hi - xi < xi - lo))
-        if np.any(~comp & ~np.isfinite(lo)):
+        if (~comp & ~np.isfinite(lo)).any():
             return None
         beta -= float(g[comp] @ hi[comp]) + float(g[~comp] @ lo[~comp])
         g_arr = np.where(comp, -g, g)
         z_arr = np.where(comp, hi - xi, xi - lo)
-        if np.all(np.abs(z_arr - np.round(z_arr)) <= 1e-6):
+        if (np.abs(z_arr - np.round(z_arr)) <= 1e-6).all():
             # An integral (z*, s*) satisfies the inequality, so it satisfies every MIR of it.
             return None
         neg = c < 0
