@@ -21,7 +21,7 @@ Layout (search, relaxation and reporting kept apart)
   solutions proven infeasible), for the presolve and every node's propagation.
 - What a feasible point is (absolute tolerances, beside HiGHS's): :mod:`milp.feasibility`;
   every incumbent passes :meth:`.problem.Problem.feasible`.
-- :mod:`.cuts`: extended knapsack cover cuts at the root, and secant cuts at every node.
+- :mod:`.cuts`: lifted knapsack cover cuts at the root, and secant cuts at every node.
 - :mod:`.gomory`: Gomory mixed-integer cuts from the root LP's tableau.
 - :mod:`.mir`: complemented mixed-integer rounding cuts from the rows and their
   aggregations, with variable bounds substituted (flow covers among them).

@@ -1,4 +1,4 @@
-"""Root cutting planes (extended knapsack covers, c-MIR cuts and Gomory mixed-integer
+"""Root cutting planes (lifted knapsack covers, c-MIR cuts and Gomory mixed-integer
 cuts) and the secant cuts of convex piecewise-linear approximations.
 
 A row (or one side of it) read as ``Σ w_j y_j <= β`` over binary ``y`` with
@@ -6,10 +6,13 @@ A row (or one side of it) read as ``Σ w_j y_j <= β`` over binary ``y`` with
 x``; other columns, and binaries fixed at the root, move to the right-hand side
 at their least contribution) admits, for every *cover* C (``Σ_C w_j > β``),
 
-    Σ_{j∈E} y_j <= |C| − 1,        E = C ∪ {j : w_j >= max_C w},
+    Σ_{j∈C} y_j <= |C| − 1,
 
-because at most |C| − 1 items of C fit, and an item of E outside C is at least
-as heavy as any item of C, so it can only replace one. Each such cut holds for
+because at most |C| − 1 items of C fit. Lifting gives the items outside C a
+coefficient too, and may raise those of the heaviest items of C
+(:func:`lifting_coefficients`): an item at least as heavy as any of C can only replace
+one of them, so it gets at least 1 (the *extended* cover), and a heavier one may get 2
+or more, where taking it leaves room for at most |C| − 3 items of C. Each such cut holds for
 every integer-feasible point, so it is added for the whole tree. The
 separation is the usual greedy one (items by ``(1 − y*_j)/w_j``), made minimal;
 rounds repeat while cuts are violated and the root bound still moves.
@@ -153,9 +156,9 @@ def _knapsacks(problem: Problem) -> list[_Knapsack]:
 
 
 def _separate(k: _Knapsack, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, float] | None:
-    """A violated extended cover for one knapsack at x, as ``(cols, coefs, rhs)``, or None."""
+    """A violated lifted cover for one knapsack at x, as ``(cols, coefs, rhs)``, or None."""
     y = np.where(k.comp, 1.0 - x[k.cols], x[k.cols])
-    if np.sum(y > 1e-9) < 2:
+    if np.sum(y > 1e-9) < 2 or not k.beta > 0.0:
         return None
     eps = 1e-9 * max(1.0, abs(k.beta))
     order = np.argsort((1.0 - y) / k.w, kind="stable")
@@ -175,15 +178,61 @@ def _separate(k: _Knapsack, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, floa
     size = cover.size
     if size < 2:
         return None
-    heavy = np.flatnonzero(k.w >= k.w[cover].max())
-    ext = np.union1d(cover, heavy)
-    if y[ext].sum() <= size - 1 + MIN_VIOLATION:
+    alpha = lifting_coefficients(k.w, cover, k.beta, eps)
+    if float(alpha @ y) <= size - 1 + MIN_VIOLATION:
         return None
+    ext = np.flatnonzero(alpha > 0)
     cols = k.cols[ext]
     comp = k.comp[ext]
-    coefs = np.where(comp, -1.0, 1.0)
-    rhs = float(size - 1 - comp.sum())
+    coefs = np.where(comp, -alpha[ext], alpha[ext])
+    rhs = float(size - 1 - alpha[ext][comp].sum())
     return cols, coefs, rhs
+
+
+def lifting_coefficients(w: np.ndarray, cover: np.ndarray, beta: float, tol: float) -> np.ndarray:
+    """The coefficients of the lifted cover inequality ``Σ α_j y_j <= |C| − 1``.
+
+    Letchford and Souli's lifting ("On lifted cover inequalities: a new lifting procedure
+    with unusual properties", Operations Research Letters 47, 2019): cap the cover's
+    weights at the level ā where ``Σ_C min(ā, w_j) = β`` (the cap removes exactly the
+    excess λ = w(C) − β), and let ``S_h`` be the sum of the h + 1 largest capped weights.
+    An item of weight z gets ``g(z) = min{h : z <= S_h}``; the items of C at or below ā
+    get 1. g is superadditive and never above the exact lifting function (S_{h−1} is at
+    least the sum of the h largest cover weights less λ), so the inequality is valid; it
+    holds the extended cover (g(z) >= 1 for z >= max_C w) and more: a heavy item outside
+    C can count 2 or more. ``tol`` errs toward smaller coefficients.
+
+    Parameters
+    ----------
+    w : numpy.ndarray
+        The knapsack's weights (all positive).
+    cover : numpy.ndarray
+        Indices into ``w`` of a cover (``w[cover].sum() > beta``).
+    beta : float
+        The knapsack's capacity (positive).
+    tol : float
+        Absolute tolerance on the weights.
+
+    Returns
+    -------
+    numpy.ndarray
+        α, one per item of ``w`` (integers, as floats).
+    """
+    wc = np.sort(w[cover])[::-1]
+    level = _cap_level(wc, beta)
+    capped_sums = np.cumsum(np.minimum(level, wc))
+    alpha = np.searchsorted(capped_sums, w - tol, side="left").astype(float)
+    alpha[cover] = np.maximum(alpha[cover], 1.0)
+    return alpha
+
+
+def _cap_level(w_desc: np.ndarray, beta: float) -> float:
+    """The level ā with ``Σ min(ā, w_j) = β``, for weights sorted largest first (sum > β)."""
+    tail = np.concatenate([np.cumsum(w_desc[::-1])[::-1][1:], [0.0]])  # Σ_{i>k} w_i
+    capped = np.arange(1, w_desc.size + 1)
+    level = (beta - tail) / capped  # with the k largest capped, the level that sums to β
+    below = np.concatenate([w_desc[1:], [0.0]])
+    return float(level[np.flatnonzero(level >= below)[0]])
 
 
 def add_root_cuts(

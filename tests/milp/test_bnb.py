@@ -11,7 +11,7 @@ import pytest
 from milp import LinExpr, Model, ModelError, SolutionViolationError
 from milp.bnb import BnbOptions, read_event_log, solve
 from milp.bnb import search as search_module
-from milp.bnb.cuts import add_root_cuts
+from milp.bnb.cuts import add_root_cuts, lifting_coefficients
 from milp.bnb.problem import build_problem
 from milp.bnb.propagate import Propagator
 from milp.oracle import solve as oracle_solve
@@ -441,6 +441,42 @@ def test_cover_cuts_keep_every_integer_feasible_point():
         if rc.cuts:
             assert rc.bound_after >= rc.bound_before - 1e-9
     assert total >= 12  # the test means something only if cuts were made
+
+
+def test_a_lifted_cover_counts_a_heavy_item_twice():
+    # 5y0 + 5y1 + 5y2 + 9y3 <= 10: the cover {0, 1, 2} caps at 10/3 (sums 3.3, 6.7, 10);
+    # y3 = 1 leaves room for none of them, so it counts 2 where the extended cover says 1.
+    w = np.array([5.0, 5.0, 5.0, 9.0])
+    alpha = lifting_coefficients(w, np.array([0, 1, 2]), 10.0, 1e-9)
+    assert alpha.tolist() == [1.0, 1.0, 1.0, 2.0]
+
+
+@pytest.mark.parametrize("integral_weights", [True, False])
+def test_lifted_covers_keep_every_knapsack_point_and_hold_the_extended_cover(
+    integral_weights,
+):
+    rng = np.random.default_rng(77 + integral_weights)
+    stronger = 0
+    for _ in range(400):
+        n = int(rng.integers(2, 10))
+        w = (rng.integers(1, 30, n).astype(float) if integral_weights
+             else rng.uniform(0.1, 20.0, n))
+        beta = float(rng.uniform(0.2, 0.9) * w.sum())
+        order = rng.permutation(n)
+        reach = np.flatnonzero(np.cumsum(w[order]) > beta)
+        if reach.size == 0:
+            continue
+        cover = order[: reach[0] + 1]  # a cover, not always minimal
+        alpha = lifting_coefficients(w, cover, beta, 1e-9 * beta)
+        extended = np.zeros(n)
+        extended[cover] = 1.0
+        extended[w >= w[cover].max()] = 1.0
+        assert np.all(alpha >= extended)
+        stronger += bool(np.any(alpha > extended))
+        points = np.array(list(itertools.product((0.0, 1.0), repeat=n)))
+        fits = points @ w <= beta
+        assert np.all(points[fits] @ alpha <= cover.size - 1 + 1e-12)
+    assert stronger >= 50  # lifting does more than the extended cover
 
 
 def test_cover_cuts_tighten_the_root_of_a_knapsack():
