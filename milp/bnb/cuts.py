@@ -263,6 +263,9 @@ def add_root_cuts(
         Whether to separate GMI cuts too.
     """
     sacks = _knapsacks(problem)
+    # All knapsacks' items in one array, to find those with a fractional item at once.
+    sack_cols = np.concatenate([k.cols for k in sacks]) if sacks else np.zeros(0, np.int64)
+    sack_start = np.cumsum([0] + [k.cols.size for k in sacks[:-1]])
     data = problem.data
     is_int_mask = np.zeros(problem.n, dtype=bool)
     is_int_mask[problem.int_idx] = True
@@ -348,10 +351,14 @@ def add_root_cuts(
         if np.all(np.abs(xi - np.round(xi)) <= int_tol):
             break
         found = []
-        for k in sacks:
-            cut = _separate(k, r.x)
-            if cut is not None:
-                found.append(cut)
+        if sacks:
+            # Items all integral at x: x satisfies the knapsack, and so every cover cut.
+            at = r.x[sack_cols]
+            fractional = np.add.reduceat(np.abs(at - np.round(at)) > 1e-6, sack_start)
+            for s_id in np.flatnonzero(fractional).tolist():
+                cut = _separate(sacks[s_id], r.x)
+                if cut is not None:
+                    found.append(cut)
         n_covers = len(found)
         if mirs is not None:
             first_mir = not any(is_mir)

@@ -97,6 +97,8 @@ class MirSeparator:
         self.lower, self.upper = lower, upper
         self.is_int = is_int
         self.binary = is_int & (lower == 0.0) & (upper == 1.0)
+        bounds = np.concatenate([lower[is_int], upper[is_int]])
+        self.integral_bounds = bool(np.all(~np.isfinite(bounds) | (bounds == np.round(bounds))))
         self._variable_bounds()
         self.rounds_through = is_int.copy()
         self.rounds_through[self.vb_col] = True
@@ -165,6 +167,14 @@ class MirSeparator:
         kind[self.is_int] = -1
         self.sub_kind, self.sub_y, self.sub_v, self.sub_d = kind, sub_y, sub_v, sub_d
         self.sub_s = np.where(np.isfinite(dist), dist, 0.0)
+        # The columns that bring a fractional integer into a base inequality: an integer
+        # column fractional at x, or a continuous one whose variable bound's binary is.
+        # With integral integer bounds, a base inequality without one has every z*
+        # integral, and no MIR of it is violated (step 3 of _mir, tested up front).
+        fractional = self.is_int & (np.abs(x - np.round(x)) > 1e-6)
+        vb = kind >= 2
+        fractional[vb] = fractional[sub_y[vb]]
+        self.brings_fraction = fractional if self.integral_bounds else np.ones(n, dtype=bool)
 
     def separate(
         self, x: np.ndarray, max_cuts: int, max_rows: int | None = None
@@ -220,9 +230,10 @@ class MirSeparator:
         for _ in range(MAX_AGGREGATION):
             cols = np.fromiter(coef.keys(), dtype=np.int64, count=len(coef))
             vals = np.fromiter(coef.values(), dtype=float, count=len(coef))
-            cut = self._mir(cols, vals, rhs, x)
-            if cut is not None:
-                return cut
+            if self.brings_fraction[cols].any():  # else no MIR of it is violated
+                cut = self._mir(cols, vals, rhs, x)
+                if cut is not None:
+                    return cut
             step = self._aggregate(coef, rhs, cols, used)
             if step is None:
                 return None
@@ -282,12 +293,11 @@ class MirSeparator:
         ivals = np.concatenate([vals[~cont], aj[vb] * self.sub_v[cj[vb]]])
         if icols.size == 0:
             return None
+        order = np.argsort(icols, kind="stable")
+        ints, g = icols[order], ivals[order]
         if vb.any():  # a variable bound's binary may be a row column too: add them up
-            ints, inverse = np.unique(icols, return_inverse=True)
-            g = np.bincount(inverse, ivals, ints.size)
-        else:  # the row's own integers, each once: np.unique's order, without its work
-            order = np.argsort(icols)
-            ints, g = icols[order], ivals[order]
+            first = np.flatnonzero(np.r_[True, ints[1:] != ints[:-1]])
+            ints, g = ints[first], np.add.reduceat(g, first)
         nz = np.abs(g) > ZERO
         ints, g = ints[nz], g[nz]
         if ints.size == 0:
@@ -319,8 +329,7 @@ class MirSeparator:
                 break
         if not deltas:
             return None
-        trial = np.unique(np.concatenate([np.asarray(deltas) / 2.0 ** h
-                                          for h in range(HALVINGS + 1)]))
+        trial = np.array(sorted({d / 2.0 ** h for d in deltas for h in range(HALVINGS + 1)}))
         ones = np.ones(trial.size)
         eff = _efficacy(g_arr * ones[:, None], z_arr * ones[:, None], neg_c, neg_s,
                         beta * ones, trial)
