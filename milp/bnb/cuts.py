@@ -158,7 +158,7 @@ def _knapsacks(problem: Problem) -> list[_Knapsack]:
 def _separate(k: _Knapsack, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, float] | None:
     """A violated lifted cover for one knapsack at x, as ``(cols, coefs, rhs)``, or None."""
     y = np.where(k.comp, 1.0 - x[k.cols], x[k.cols])
-    if np.sum(y > 1e-9) < 2 or not k.beta > 0.0:
+    if np.count_nonzero(y > 1e-9) < 2 or not k.beta > 0.0:
         return None
     eps = 1e-9 * max(1.0, abs(k.beta))
     order = np.argsort((1.0 - y) / k.w, kind="stable")
@@ -227,12 +227,21 @@ def lifting_coefficients(w: np.ndarray, cover: np.ndarray, beta: float, tol: flo
 
 
 def _cap_level(w_desc: np.ndarray, beta: float) -> float:
-    """The level ā with ``Σ min(ā, w_j) = β``, for weights sorted largest first (sum > β)."""
-    tail = np.concatenate([np.cumsum(w_desc[::-1])[::-1][1:], [0.0]])  # Σ_{i>k} w_i
-    capped = np.arange(1, w_desc.size + 1)
-    level = (beta - tail) / capped  # with the k largest capped, the level that sums to β
-    below = np.concatenate([w_desc[1:], [0.0]])
-    return float(level[np.flatnonzero(level >= below)[0]])
+    """The level ā with ``Σ min(ā, w_j) = β``, for weights sorted largest first (sum > β).
+
+    Lowers the largest weights together, one step to the next weight at a time, until
+    they have given up the excess (a loop over a cover's few items: cheaper than arrays).
+    """
+    weights = w_desc.tolist()
+    excess = sum(weights) - beta
+    level = weights[0]
+    for i in range(1, len(weights)):
+        step = i * (level - weights[i])  # the i largest lowered from level to weights[i]
+        if step >= excess:
+            return level - excess / i
+        excess -= step
+        level = weights[i]
+    return level - excess / len(weights)
 
 
 def add_root_cuts(

@@ -58,6 +58,8 @@ NOISE_SHARE = 1e-13
 #: LP vertex that lies on a cut lies on its relaxed side, so the slack shows in a reported
 #: optimum (1e-9 moved one test's optimum by 1.5e-8 relative).
 RHS_SLACK = 1e-12
+#: The source rows are handled in blocks of at most this many tableau entries.
+BLOCK_ENTRIES = 2_000_000
 #: A cut must cut the LP point by this distance (the violation over the coefficients' norm).
 MIN_EFFICACY = 1e-6
 
@@ -110,52 +112,60 @@ def gomory_cuts(
     sources.sort()
     if not sources:
         return []
-    # Aᵀ once per call: each cut substitutes its slack terms through it (slicing A's rows
-    # per cut cost more than the rest of the cut).
+    # Aᵀ once per call: the cuts substitute their slack terms through it.
     At = sp.csr_matrix(A).T.tocsr()
+    chosen = sources[:max_cuts]
     cuts = []
-    for _, position, k, f0 in sources[:max_cuts]:
-        alpha = tableau.row(position)
-        if alpha is None:
+    # The source rows in blocks of at most BLOCK_ENTRIES tableau entries, each block one
+    # array (a big model's rows are long).
+    block = max(1, BLOCK_ENTRIES // lo.size)
+    for start in range(0, len(chosen), block):
+        rows, ks, f0s = [], [], []
+        for _, position, k, f0 in chosen[start:start + block]:
+            alpha = tableau.row(position)
+            if alpha is not None:
+                rows.append(alpha)
+                ks.append(k)
+                f0s.append(f0)
+        if not rows:
             continue
-        cut = _one_cut(alpha, k, f0, tableau.status, lo, hi, integral_var, At, lower, upper,
-                       x)
-        if cut is not None:
-            cuts.append(cut)
+        for gamma, rhs in _gmi_rows(np.array(rows), np.array(ks), np.array(f0s),
+                                    tableau.status, lo, hi, integral_var, At):
+            cut = _cleaned(gamma, rhs, lower, upper, x)
+            if cut is not None:
+                cuts.append(cut)
     return cuts
 
 
-def _one_cut(
+def _gmi_rows(
     alpha: np.ndarray,
-    k: int,
-    f0: float,
+    k: np.ndarray,
+    f0: np.ndarray,
     status: np.ndarray,
     lo: np.ndarray,
     hi: np.ndarray,
     integral_var: np.ndarray,
     At: sp.csr_matrix,
-    lower: np.ndarray,
-    upper: np.ndarray,
-    x: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, float] | None:
-    """The GMI cut of one tableau row (source x_k, fractional part f0), or None.
+) -> list[tuple[np.ndarray, float]]:
+    """The GMI cuts of tableau rows, as ``(gamma, rhs)`` for ``gamma·x >= rhs``, not cleaned.
 
-    ``At`` is the transpose of the LP's row matrix.
+    Row r of ``alpha`` is the tableau row of source column ``k[r]`` (fractional part
+    ``f0[r]``), over the n columns and the m row activities; ``At`` is the transpose of
+    the LP's row matrix. A row with a nonbasic entry not at a finite bound (a free
+    nonbasic, or noise on a basic variable: no sign for its t_j) gives no cut.
     """
-    n = x.size
+    n = At.shape[0]
     alpha = np.where(np.abs(alpha) < ZERO, 0.0, alpha)
-    alpha[k] = 0.0
-    nb = np.flatnonzero(alpha)
-    nb = nb[lo[nb] < hi[nb]]  # a fixed variable has t_j = 0
-    st = status[nb]
-    if np.any((st != Tableau.AT_LOWER) & (st != Tableau.AT_UPPER)):
-        return None  # a basic entry (noise) or a free nonbasic: no sign for t_j
-    at_lower = st == Tableau.AT_LOWER
-    bound = np.where(at_lower, lo[nb], hi[nb])
-    if not np.all(np.isfinite(bound)):
-        return None
-    a = np.where(at_lower, alpha[nb], -alpha[nb])
-    integer_t = integral_var[nb] & (bound == np.round(bound))
+    alpha[np.arange(k.size), k] = 0.0
+    alpha[:, lo >= hi] = 0.0  # a fixed variable has t_j = 0
+    at_lower = status == Tableau.AT_LOWER
+    bound = np.where(at_lower, lo, hi)
+    no_sign = ((status != Tableau.AT_LOWER) & (status != Tableau.AT_UPPER)) | ~np.isfinite(bound)
+    usable = ~(alpha[:, no_sign] != 0.0).any(axis=1)
+    alpha, f0 = alpha[usable], f0[:, None][usable]
+    sign = np.where(at_lower, 1.0, -1.0)
+    a = alpha * sign
+    integer_t = integral_var & (bound == np.round(bound))
     fj = a - np.floor(a)
     with np.errstate(divide="ignore", invalid="ignore"):
         c = np.where(
@@ -164,18 +174,14 @@ def _one_cut(
             np.where(a > 0, a / f0, -a / (1.0 - f0)),
         )
     # Σ c_j t_j >= 1 with t_j = ±(v_j − bound_j): Σ (±c_j) v_j >= 1 + Σ (±c_j) bound_j.
-    sign = np.where(at_lower, 1.0, -1.0)
     on_v = c * sign
-    rhs = 1.0 + float(on_v @ bound)
-    gamma = np.zeros(n)
-    is_col = nb < n
-    np.add.at(gamma, nb[is_col], on_v[is_col])
-    rows = nb[~is_col] - n
-    if rows.size:
-        on_rows = np.zeros(At.shape[1])
-        on_rows[rows] = on_v[~is_col]
-        gamma += At @ on_rows
-    return _cleaned(gamma, rhs, lower, upper, x)
+    # The row activities' terms go onto the columns through the rows (r = A x).
+    gamma = on_v[:, :n] + (At @ on_v[:, n:].T).T
+    out = []
+    for r in range(alpha.shape[0]):
+        nb = np.flatnonzero(alpha[r])
+        out.append((gamma[r], 1.0 + float(on_v[r, nb] @ bound[nb])))
+    return out
 
 
 def _cleaned(

@@ -63,6 +63,10 @@ MAX_FLIP_SWEEPS = 3
 MIN_EFFICACY = 1e-4
 #: Coefficients below this are zero.
 ZERO = 1e-12
+#: A value within this of an integer is integral (an integer column, a z*).
+INTEGRAL = 1e-6
+#: A continuous column can be eliminated by aggregation when its s* exceeds this.
+INSIDE = 1e-6
 #: A row side is a base candidate when its slack at the LP point is at most this
 #: (relative to max(1, |side|)): slack rows give weak cuts.
 TIGHT = 1e-6
@@ -92,6 +96,7 @@ class MirSeparator:
     ):
         self.A = sp.csr_matrix(A)
         self.A.sum_duplicates()
+        self.row_of_entry = np.repeat(np.arange(self.A.shape[0]), np.diff(self.A.indptr))
         self.At = self.A.T.tocsr()
         self.rl, self.ru = row_lower, row_upper
         self.lower, self.upper = lower, upper
@@ -171,7 +176,7 @@ class MirSeparator:
         # column fractional at x, or a continuous one whose variable bound's binary is.
         # With integral integer bounds, a base inequality without one has every z*
         # integral, and no MIR of it is violated (step 3 of _mir, tested up front).
-        fractional = self.is_int & (np.abs(x - np.round(x)) > 1e-6)
+        fractional = self.is_int & (np.abs(x - np.round(x)) > INTEGRAL)
         vb = kind >= 2
         fractional[vb] = fractional[sub_y[vb]]
         self.brings_fraction = fractional if self.integral_bounds else np.ones(n, dtype=bool)
@@ -192,14 +197,19 @@ class MirSeparator:
             slack_l = (act - rl) / np.maximum(1.0, np.abs(np.where(np.isfinite(rl), rl, 0.0)))
         self.slack_u, self.slack_l = slack_u, slack_l  # inf where the side is absent
         # A row can give a cut through its integers or its variable bounds' binaries.
-        has_int = np.bincount(np.repeat(np.arange(A.shape[0]), np.diff(A.indptr)),
-                              self.rounds_through[A.indices], A.shape[0]) > 0
+        has_int = np.bincount(self.row_of_entry, self.rounds_through[A.indices],
+                              A.shape[0]) > 0
         slack = np.concatenate([slack_u, slack_l])
         row = np.tile(np.arange(A.shape[0]), 2)
         sign = np.repeat([1.0, -1.0], A.shape[0])
         ok = np.flatnonzero(np.tile(has_int, 2) & np.isfinite(slack) & (slack <= TIGHT))
         ok = ok[np.lexsort((row[ok], slack[ok]))]  # the tightest first, then by row
         ok = ok[:MAX_BASE_ROWS if max_rows is None else max_rows]
+        # A row with no fractional integer and no continuous column to eliminate gives
+        # nothing, neither itself (see _substitutions) nor aggregated (see _aggregate).
+        useful = self.brings_fraction | ((self.sub_kind >= 0) & (self.sub_s > INSIDE))
+        row_useful = np.bincount(self.row_of_entry, useful[A.indices], A.shape[0]) > 0
+        ok = ok[row_useful[row[ok]]]
         cuts: list[tuple[np.ndarray, np.ndarray, float]] = []
         seen: set[bytes] = set()
         for i, side in zip(row[ok].tolist(), sign[ok].tolist(), strict=True):
@@ -248,7 +258,7 @@ class MirSeparator:
             return None
         far = cont[np.argsort(-self.sub_s[cont], kind="stable")]
         for j in far.tolist():
-            if self.sub_s[j] <= 1e-6:
+            if self.sub_s[j] <= INSIDE:
                 return None
             a_j = coef[j]
             s, e = self.At.indptr[j], self.At.indptr[j + 1]
@@ -310,7 +320,7 @@ class MirSeparator:
         beta -= float(g[comp] @ hi[comp]) + float(g[~comp] @ lo[~comp])
         g_arr = np.where(comp, -g, g)
         z_arr = np.where(comp, hi - xi, xi - lo)
-        if (np.abs(z_arr - np.round(z_arr)) <= 1e-6).all():
+        if (np.abs(z_arr - np.round(z_arr)) <= INTEGRAL).all():
             # An integral (z*, s*) satisfies the inequality, so it satisfies every MIR of it.
             return None
         neg = c < 0
