@@ -136,6 +136,8 @@ class LPBackend(Protocol):
     """What the search needs from an LP solver; built once per model from :class:`LPData`."""
 
     name: str
+    data: LPData
+    """The LP: the data it was built from, with every row added since."""
 
     def solve(
         self,

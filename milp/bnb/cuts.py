@@ -407,9 +407,8 @@ def add_root_cuts(
             break
         rounds += 1
         added += new
-        fresh = _with_rows(problem.data, rows_idx, rows_val, rows_rhs)
-        lp.add_rows(fresh.A[data.m:], fresh.row_lower[data.m:], fresh.row_upper[data.m:])
-        data = fresh
+        lp.add_rows(*_cut_rows(problem.n, rows_idx[-new:], rows_val[-new:], rows_rhs[-new:]))
+        data = lp.data  # the LP's rows: the model's and every cut so far
         x_last = None
     if added == 0:
         return RootCuts(problem, 0, rounds, lps, first, last, lp if lps else None, 0,
@@ -467,20 +466,26 @@ def _with_rows(
     data: LPData, idx: list[np.ndarray], val: list[np.ndarray], rhs: list[float]
 ) -> LPData:
     """``data`` with rows ``Σ val·x[idx] <= rhs`` appended."""
-    lengths = np.array([len(i) for i in idx])
-    indptr = np.concatenate([[0], np.cumsum(lengths)])
-    cuts = sp.csr_matrix(
-        (np.concatenate(val), np.concatenate(idx), indptr), shape=(len(idx), data.n)
-    )
+    cuts, lower, upper = _cut_rows(data.n, idx, val, rhs)
     return LPData(
         sp.vstack([data.A, cuts], format="csr"),
-        np.concatenate([data.row_lower, np.full(len(idx), -np.inf)]),
-        np.concatenate([data.row_upper, np.asarray(rhs, dtype=float)]),
+        np.concatenate([data.row_lower, lower]),
+        np.concatenate([data.row_upper, upper]),
         data.cost,
         data.col_lower,
         data.col_upper,
         data.Q,
     )
+
+
+def _cut_rows(
+    n: int, idx: list[np.ndarray], val: list[np.ndarray], rhs: list[float]
+) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray]:
+    """The rows ``Σ val·x[idx] <= rhs`` over n columns, with their lower and upper sides."""
+    lengths = np.array([len(i) for i in idx])
+    indptr = np.concatenate([[0], np.cumsum(lengths)])
+    cuts = sp.csr_matrix((np.concatenate(val), np.concatenate(idx), indptr), shape=(len(idx), n))
+    return cuts, np.full(len(idx), -np.inf), np.asarray(rhs, dtype=float)
 
 
 #: An approximation whose secant cuts have not raised the LP bound this many times in a
