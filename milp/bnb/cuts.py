@@ -255,7 +255,7 @@ def add_root_cuts(
     """Run the root cut loop; the problem with its cuts appended.
 
     Each round solves the root LP (warm, from the previous round's basis) and
-    separates extended covers and, with ``gomory``, GMI cuts
+    separates lifted covers and, with ``gomory``, GMI cuts
     (:mod:`milp.bnb.gomory`, from the first :data:`GOMORY_ROUNDS` rounds).
 
     Parameters

@@ -54,7 +54,8 @@ class BnbOptions:
         second part (the children partition the group's choices).
     heuristics : bool
         Simple rounding at every node and a fractional dive at the root and
-        periodically, for early incumbents.
+        periodically, for early incumbents; at the root, when the dive found none, a
+        RENS sub-MILP around the root's LP point (:meth:`milp.bnb.search.Search._rens`).
     propagate : bool
         Activity-based bound propagation on the rows at every node, before its
         LP (fixes integer columns, proves some nodes infeasible without an LP).
@@ -63,7 +64,7 @@ class BnbOptions:
         columns that are fixed and the rows that can no longer bind, and search
         the smaller problem (see :mod:`milp.bnb.presolve`; linear objectives only).
     cuts : bool
-        Extended knapsack cover cuts at the root (linear objectives only), in
+        Lifted knapsack cover cuts at the root (linear objectives only), in
         rounds while they are violated and the root bound moves.
     gomory_cuts : bool
         With ``cuts``: Gomory mixed-integer cuts from the root LP's tableau in

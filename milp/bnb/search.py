@@ -7,6 +7,7 @@ optional :class:`EventLog` and :class:`Progress` objects only.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -14,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from ..relax import Relaxed
+from ..relax import LPRelaxation, Relaxed, make_lp_backend
 from ..result import relative_gap
 from .branching import Brancher, Decision
 from .heuristics import DIVE_EVERY_NODES, DIVE_SHARE, HeuristicResult, Heuristics
@@ -33,6 +34,12 @@ from .tree import Node, NodeQueue
 #: budget in floats, not in nodes: on a small model a tree of many thousand open nodes
 #: keeps its boxes.
 PROPAGATION_BOX_FLOATS = 2**23
+#: The root's RENS sub-MILP (:meth:`Search._rens`) searches at most this many nodes (0: no
+#: RENS) ...
+RENS_NODES = 50
+#: ... and runs only when at least this share of the integer columns is integral at the
+#: root's LP point (fixed in it; a sub-MILP with more free is too big to search).
+RENS_MIN_FIXED = 0.5
 
 
 @dataclass
@@ -69,6 +76,8 @@ class Search:
         Stop at the first incumbent (a feasibility search).
     tree : TreeRecorder or None
         Told of every node (:mod:`milp.bnb.record`).
+    nested : bool
+        A search inside a heuristic (the root's RENS sub-MILP): it starts none itself.
     """
 
     def __init__(
@@ -82,7 +91,9 @@ class Search:
         start: float | None = None,
         first_solution: bool = False,
         tree: TreeRecorder | None = None,
+        nested: bool = False,
     ):
+        self.nested = nested
         self.p = problem
         self.relax = relaxation
         self.o = options
@@ -128,6 +139,7 @@ class Search:
             "reduced_cost_fixings": 0,
             "propagation_fixings": 0,
             "propagation_infeasible": 0,
+            "rens_nodes": 0,
         }
         self._last_dive = 0
 
@@ -269,6 +281,38 @@ class Search:
             d = self.heur.dive(rel.x, lower, upper, self.cutoff(), self.time_left)
             self.lp_solves += d.lp_solves
             self.offer(d.x, node, "diving")
+        if node.id == 0 and self.inc_x is None and not self.nested and not self.p.is_quadratic:
+            self.offer(self._rens(rel.x, lower, upper), node, "rens")
+
+    def _rens(self, x: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray | None:
+        """RENS (Berthold, "RENS: the optimal rounding", Math. Prog. Comp. 6, 2014), at a
+        root whose dive found no point: the integer columns integral at the root's LP point
+        x fixed there and the others confined to the two integers around it, searched as a
+        smaller MILP of at most :data:`RENS_NODES` nodes. Its best point, or None; a point
+        of the whole problem, as only bounds were tightened.
+
+        The sub-MILP branches on the most fractional column: it is small, and what is
+        wanted of it is a point soon, not a proof (pseudo-costs would first strong-branch).
+        """
+        ints = self.p.int_idx
+        xi = x[ints]
+        near = np.round(xi)
+        integral = np.abs(xi - near) <= self.o.int_tol
+        if RENS_NODES <= 0 or integral.all() or integral.mean() < RENS_MIN_FIXED:
+            return None
+        lo, hi = lower.copy(), upper.copy()
+        lo[ints] = np.maximum(lo[ints], np.where(integral, near, np.floor(xi)))
+        hi[ints] = np.minimum(hi[ints], np.where(integral, near, np.ceil(xi)))
+        sub = dataclasses.replace(self.p, lower=lo, upper=hi)
+        opts = dataclasses.replace(
+            self.o, node_limit=RENS_NODES, branching="most-fractional", log=None,
+            progress_interval=None, record_tree=False, pool_rel_tol=None,
+        )
+        relaxation = LPRelaxation(make_lp_backend(self.o.backend, sub.data))
+        out = Search(sub, relaxation, opts, start=self.start, nested=True).run()
+        self.lp_solves += out.lp_solves
+        self.stats["rens_nodes"] += out.nodes
+        return out.x
 
     # -- the loop ---------------------------------------------------------------------
 

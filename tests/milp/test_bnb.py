@@ -488,6 +488,54 @@ def test_cover_cuts_tighten_the_root_of_a_knapsack():
     assert r_with.stats["root_bound_after_cuts"] <= r_with.stats["root_lp_bound"] + 1e-9
 
 
+# -- RENS at the root ------------------------------------------------------------------
+
+
+def _rens_search(m: Model):
+    from milp.relax import LPRelaxation, make_lp_backend
+
+    p = build_problem(m, 1e-6)
+    relax = LPRelaxation(make_lp_backend("highspy", p.data))
+    return p, search_module.Search(p, relax, BnbOptions(progress_interval=None))
+
+
+def test_rens_searches_around_the_lp_point_and_returns_a_point_of_the_model():
+    found = 0
+    for seed in range(8):
+        m = random_binary_model(seed)
+        p, search = _rens_search(m)
+        lp = search.relax.solve(p.lower, p.upper)
+        ints = p.int_idx
+        # A point of which most integers are integral: the LP's, with a few rounded.
+        x = lp.x.copy()
+        x[ints[:6]] = np.round(x[ints[:6]])
+        got = search._rens(x, p.lower.copy(), p.upper.copy())
+        integral = np.abs(x[ints] - np.round(x[ints])) <= 1e-6
+        if got is None:
+            continue
+        assert p.feasible(got, 1e-6, 1e-6)
+        # every integer integral at x is kept, the others within one step of x
+        assert np.array_equal(got[ints[integral]], np.round(x[ints[integral]]))
+        assert np.all(np.abs(got[ints] - x[ints]) < 1.0)
+        assert search.stats["rens_nodes"] >= 1
+        found += 1
+    assert found >= 4  # the test means something only if points were found
+
+
+def test_rens_finds_nothing_where_the_neighbourhood_is_empty():
+    # x + y + z = 2 over binaries; at the point (1, 1, 0.5) the neighbourhood fixes x = y = 1
+    # and leaves z in {0, 1}: then z = 0 is the one point.
+    m = Model("rens")
+    x, y, z = (m.add_binary(n) for n in "xyz")
+    m.add_row(x + y + z, "==", 2, label="two")
+    m.set_objective(x + 2 * y + 3 * z)
+    p, search = _rens_search(m)
+    got = search._rens(np.array([1.0, 1.0, 0.5]), p.lower.copy(), p.upper.copy())
+    assert got is not None and got.tolist() == [1.0, 1.0, 0.0]
+    # at (0, 0, 0.5) it fixes x = y = 0, and z alone cannot make 2
+    assert search._rens(np.array([0.0, 0.0, 0.5]), p.lower.copy(), p.upper.copy()) is None
+
+
 # -- MIQP -------------------------------------------------------------------------
 
 
