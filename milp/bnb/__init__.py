@@ -25,7 +25,8 @@ Layout (search, relaxation and reporting kept apart)
 - :mod:`.gomory`: Gomory mixed-integer cuts from the root LP's tableau.
 - :mod:`.mir`: complemented mixed-integer rounding cuts from the rows and their
   aggregations, with variable bounds substituted (flow covers among them).
-- :mod:`.search`: the loop. :mod:`.report`: progress lines and the event log.
+- :mod:`.search`: the loop, and the root's RENS sub-MILP when the dive found no point.
+  :mod:`.report`: progress lines and the event log.
 - :mod:`.record`: the search tree as data (``record_tree=True``), drawn by :mod:`milp.treeplot`.
 - :mod:`milp.relax`: the LP backends and the safe QP bound.
 
@@ -51,12 +52,12 @@ tab-separated, after a ``#`` comment line and a header line::
   incumbent's value (``heuristic``). Both in the model's own sense.
 - ``variable``: for ``branched``, the column branched on, or the label of
   the one-hot row whose group was split; for ``heuristic``, the heuristic
-  (``rounding``, ``diving``, ``fix``).
+  (``rounding``, ``diving``, ``fix``, ``rens``).
 Empty fields are ``-``. :func:`milp.bnb.report.read_event_log` parses it back.
 Variables are named as in the model; a column the presolve removed never appears.
 The feasibility search that settles an unbounded relaxation, the root cut
-loop, strong-branching probes and dives are not logged as nodes (a dive's
-success appears as a ``heuristic`` event).
+loop, strong-branching probes, dives and the RENS sub-MILP's nodes are not logged as
+nodes (a dive's or RENS's success appears as a ``heuristic`` event).
 
 Progress
 --------

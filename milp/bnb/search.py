@@ -291,8 +291,10 @@ class Search:
         smaller MILP of at most :data:`RENS_NODES` nodes. Its best point, or None; a point
         of the whole problem, as only bounds were tightened.
 
-        The sub-MILP branches on the most fractional column: it is small, and what is
-        wanted of it is a point soon, not a proof (pseudo-costs would first strong-branch).
+        The sub-MILP branches on the most fractional column and runs no heuristics of its
+        own: it is small, what is wanted of it is a point soon, not a proof (pseudo-costs
+        would first strong-branch), and its search is a dive until its first point (the
+        hybrid node selection goes depth-first until then).
         """
         ints = self.p.int_idx
         xi = x[ints]
@@ -305,7 +307,8 @@ class Search:
         hi[ints] = np.minimum(hi[ints], np.where(integral, near, np.ceil(xi)))
         sub = dataclasses.replace(self.p, lower=lo, upper=hi)
         opts = dataclasses.replace(
-            self.o, node_limit=RENS_NODES, branching="most-fractional", log=None,
+            self.o, node_limit=RENS_NODES, branching="most-fractional", heuristics=False,
+            node_selection="hybrid", log=None,
             progress_interval=None, record_tree=False, pool_rel_tol=None,
         )
         relaxation = LPRelaxation(make_lp_backend(self.o.backend, sub.data))
