@@ -536,6 +536,46 @@ def test_rens_finds_nothing_where_the_neighbourhood_is_empty():
     assert search._rens(np.array([0.0, 0.0, 0.5]), p.lower.copy(), p.upper.copy()) is None
 
 
+def equality_model(seed: int) -> Model:
+    """Rows through a random integer point (60 % equalities): dives often fail on them."""
+    rng = np.random.default_rng(900 + seed)
+    n = int(rng.integers(15, 30))
+    m = Model(f"equalities_{seed}")
+    xs, x0 = [], []
+    for j in range(n):
+        if rng.random() < 0.7:
+            xs.append(m.add_binary(f"b{j}"))
+            x0.append(float(rng.integers(0, 2)))
+        else:
+            u = int(rng.integers(1, 6))
+            xs.append(m.add_column(f"i{j}", 0, u, kind="integer"))
+            x0.append(float(rng.integers(0, u + 1)))
+    for i in range(int(rng.integers(3, 9))):
+        w = rng.integers(1, 9, n).astype(float) * (rng.random(n) < 0.35)
+        if w.any():
+            m.add_row(LinExpr({j: float(w[j]) for j in range(n) if w[j]}),
+                      "==" if rng.random() < 0.6 else "<=", float(w @ np.array(x0)),
+                      label=f"r{i}")
+    m.set_objective(LinExpr.sum(float(v) * x for v, x in zip(rng.integers(-10, 30, n), xs,
+                                                              strict=True)))
+    return m
+
+
+def test_equality_models_agree_with_highspy_where_rens_and_covers_work():
+    from milp.oracle import solve_highspy
+
+    rens = covers = 0
+    for seed in range(30):
+        m = equality_model(seed)
+        ours, theirs = solve(m, progress_interval=None), solve_highspy(m)
+        assert ours.status == theirs.status == "optimal", seed
+        assert ours.objective == pytest.approx(theirs.objective, rel=1e-9, abs=1e-9), seed
+        m.check(ours.x)
+        rens += ours.stats["rens_nodes"] > 0
+        covers += ours.stats["cover_cuts"] > 0
+    assert rens >= 3 and covers >= 10  # the two are exercised, not only present
+
+
 # -- MIQP -------------------------------------------------------------------------
 
 
