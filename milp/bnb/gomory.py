@@ -179,6 +179,8 @@ def _gmi_rows(
     gamma = on_v[:, :n] + (At @ on_v[:, n:].T).T
     out = []
     for r in range(alpha.shape[0]):
+        # The side summed over the row's own terms only, as for a row alone (a dot product
+        # over the whole block row would add in another order and round differently).
         nb = np.flatnonzero(alpha[r])
         out.append((gamma[r], 1.0 + float(on_v[r, nb] @ bound[nb])))
     return out

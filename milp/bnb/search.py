@@ -76,8 +76,6 @@ class Search:
         Stop at the first incumbent (a feasibility search).
     tree : TreeRecorder or None
         Told of every node (:mod:`milp.bnb.record`).
-    nested : bool
-        A search inside a heuristic (the root's RENS sub-MILP): it starts none itself.
     """
 
     def __init__(
@@ -91,9 +89,7 @@ class Search:
         start: float | None = None,
         first_solution: bool = False,
         tree: TreeRecorder | None = None,
-        nested: bool = False,
     ):
-        self.nested = nested
         self.p = problem
         self.relax = relaxation
         self.o = options
@@ -281,7 +277,7 @@ class Search:
             d = self.heur.dive(rel.x, lower, upper, self.cutoff(), self.time_left)
             self.lp_solves += d.lp_solves
             self.offer(d.x, node, "diving")
-        if node.id == 0 and self.inc_x is None and not self.nested and not self.p.is_quadratic:
+        if node.id == 0 and self.inc_x is None and not self.p.is_quadratic:
             self.offer(self._rens(rel.x, lower, upper), node, "rens")
 
     def _rens(self, x: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray | None:
@@ -294,7 +290,8 @@ class Search:
         The sub-MILP branches on the most fractional column and runs no heuristics of its
         own: it is small, what is wanted of it is a point soon, not a proof (pseudo-costs
         would first strong-branch), and its search is a dive until its first point (the
-        hybrid node selection goes depth-first until then).
+        hybrid node selection goes depth-first until then). Without heuristics it starts no
+        RENS of its own.
         """
         ints = self.p.int_idx
         xi = x[ints]
@@ -312,7 +309,7 @@ class Search:
             progress_interval=None, record_tree=False, pool_rel_tol=None,
         )
         relaxation = LPRelaxation(make_lp_backend(self.o.backend, sub.data))
-        out = Search(sub, relaxation, opts, start=self.start, nested=True).run()
+        out = Search(sub, relaxation, opts, start=self.start).run()
         self.lp_solves += out.lp_solves
         self.stats["rens_nodes"] += out.nodes
         return out.x
