@@ -140,13 +140,14 @@ import gzip
 import math
 import re
 import warnings
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import ClassVar
 
 from .atomic import write_bytes
 from .errors import ModelError, MpsFormatError
-from .model import INF, Kind, LinExpr, Model
+from .model import INF, Column, Kind, LinExpr, MatrixForm, Model
 
 __all__ = [
     "INFINITE_BOUND",
@@ -200,6 +201,10 @@ _UNSUPPORTED = {
     "PWLCON",
     "SCENARIOS",
 }
+# The section that must come before each of these, and the sections that must precede COLUMNS.
+_NEEDS_BEFORE = {"COLUMNS": "ROWS", "RHS": "COLUMNS", "RANGES": "COLUMNS", "BOUNDS": "COLUMNS",
+                 "QUADOBJ": "COLUMNS", "QMATRIX": "COLUMNS", "QSECTION": "COLUMNS"}
+_BEFORE_COLUMNS = ("ROWS", "OBJSENSE", "OBJNAME", "NAME")
 _MAX_WORDS = {"MAX", "MAXIMIZE", "MAXIMISE"}
 _MIN_WORDS = {"MIN", "MINIMIZE", "MINIMISE"}
 _BOUND_TYPES = {"UP", "LO", "FX", "FR", "MI", "PL", "BV", "LI", "UI"}
@@ -468,22 +473,41 @@ class _Reader:
     def header(self, line: str) -> bool:
         """Handle a section line; return True at ENDATA."""
         tokens = line.split()
-        key = tokens[0].upper()
+        key = self.section_key(tokens[0])
+        self.check_order(key)
+        self.close_section(key)
+        self.section = key
+        if key == "ENDATA":
+            return True
+        opener = self._OPENERS.get(key)
+        if opener is not None:
+            opener(self, key, line, tokens)
+        elif len(tokens) > 1:
+            raise self.error(f"unexpected text after {key}: {' '.join(tokens[1:])!r}")
+        return False
+
+    def section_key(self, word: str) -> str:
+        """The section a header line opens, by its canonical name (``OBJSENS`` is ``OBJSENSE``)."""
+        key = word.upper()
         if key in _UNSUPPORTED:
-            raise self.error(f"section {tokens[0]} is not supported")
+            raise self.error(f"section {word} is not supported")
         if key not in _SECTIONS:
-            raise self.error(f"unknown section {tokens[0]!r} (data lines must start with a space)")
-        if key == "OBJSENS":
-            key = "OBJSENSE"
+            raise self.error(f"unknown section {word!r} (data lines must start with a space)")
+        return "OBJSENSE" if key == "OBJSENS" else key
+
+    def check_order(self, key: str) -> None:
+        """Refuse a section seen before, or out of order; record it as seen."""
         if key in self.seen and key != "ENDATA":
             raise self.error(f"section {key} appears twice")
         self.seen.add(key)
-        order = {"COLUMNS": "ROWS", "RHS": "COLUMNS", "RANGES": "COLUMNS", "BOUNDS": "COLUMNS"}
-        order.update(QUADOBJ="COLUMNS", QMATRIX="COLUMNS", QSECTION="COLUMNS")
-        if key in order and order[key] not in self.seen:
-            raise self.error(f"section {key} before {order[key]}")
-        if key in ("ROWS", "OBJSENSE", "OBJNAME", "NAME") and "COLUMNS" in self.seen:
+        before = _NEEDS_BEFORE.get(key)
+        if before is not None and before not in self.seen:
+            raise self.error(f"section {key} before {before}")
+        if key in _BEFORE_COLUMNS and "COLUMNS" in self.seen:
             raise self.error(f"section {key} after COLUMNS")
+
+    def close_section(self, key: str) -> None:
+        """Check what the section being left must have completed before ``key`` opens."""
         if self.section == "COLUMNS" and self.in_marker:
             raise self.error(f"the integer block opened by the INTORG marker of line "
                              f"{self.marker_line} has no INTEND marker before {key}")
@@ -492,35 +516,42 @@ class _Reader:
                     if self.objname in self.row_raw else "no row at all")
             raise self.error(f"OBJNAME {self.objname!r} names no N row of ROWS (it is "
                              f"{kind}): the objective would be lost", self.objname_line)
-        self.section = key
-        if key == "ENDATA":
-            return True
-        if key == "NAME":
-            rest = line[4:].strip()
-            if rest:
-                self.model_name = rest
-        elif key in ("OBJSENSE", "OBJNAME"):
-            if len(tokens) > 2:
-                raise self.error(f"{key} takes one value")
-            if len(tokens) == 2:
-                self.section_value(key, tokens[1])
-                self.section = key + ":done"
-        elif key == "QSECTION":
-            if len(tokens) != 2:
-                raise self.error("QSECTION needs the objective row's name")
-            if tokens[1] != self.obj_row:
-                raise self.error(
-                    f"QSECTION {tokens[1]}: quadratic constraints are not supported "
-                    f"(only the objective row {self.obj_row!r})"
-                )
-            self.quad_kind = "QMATRIX"
-        elif key in ("QUADOBJ", "QMATRIX"):
-            if self.quad_kind:
-                raise self.error(f"{key} after {self.quad_kind}: one quadratic section only")
-            self.quad_kind = key
-        elif len(tokens) > 1:
-            raise self.error(f"unexpected text after {key}: {' '.join(tokens[1:])!r}")
-        return False
+
+    def open_name(self, key: str, line: str, tokens: list[str]) -> None:
+        """``NAME``: the rest of the line, if any, names the model."""
+        rest = line[4:].strip()
+        if rest:
+            self.model_name = rest
+
+    def open_one_value(self, key: str, line: str, tokens: list[str]) -> None:
+        """``OBJSENSE``/``OBJNAME``: the value may stand on the header line itself."""
+        if len(tokens) > 2:
+            raise self.error(f"{key} takes one value")
+        if len(tokens) == 2:
+            self.section_value(key, tokens[1])
+            self.section = key + ":done"
+
+    def open_qsection(self, key: str, line: str, tokens: list[str]) -> None:
+        """``QSECTION row``: all of P, for the objective row only."""
+        if len(tokens) != 2:
+            raise self.error("QSECTION needs the objective row's name")
+        if tokens[1] != self.obj_row:
+            raise self.error(
+                f"QSECTION {tokens[1]}: quadratic constraints are not supported "
+                f"(only the objective row {self.obj_row!r})"
+            )
+        self.quad_kind = "QMATRIX"
+
+    def open_quadratic(self, key: str, line: str, tokens: list[str]) -> None:
+        """``QUADOBJ``/``QMATRIX``: one quadratic section per file."""
+        if self.quad_kind:
+            raise self.error(f"{key} after {self.quad_kind}: one quadratic section only")
+        self.quad_kind = key
+
+    _OPENERS: ClassVar[dict[str, Callable[[_Reader, str, str, list[str]], None]]] = {
+        "NAME": open_name, "OBJSENSE": open_one_value, "OBJNAME": open_one_value,
+        "QSECTION": open_qsection, "QUADOBJ": open_quadratic, "QMATRIX": open_quadratic,
+    }
 
     def section_value(self, key: str, value: str) -> None:
         if key == "OBJSENSE":
@@ -598,14 +629,25 @@ class _Reader:
     def column_line(self, line: str) -> None:
         tokens = line.split()
         if len(tokens) >= 2 and tokens[1].strip("'").upper() == "MARKER":
-            kind = tokens[2].strip("'").upper() if len(tokens) >= 3 else ""
-            if kind == "INTORG":
-                self.in_marker, self.marker_line = True, self.lineno
-            elif kind == "INTEND":
-                self.in_marker = False
-            else:
-                raise self.error(f"unknown MARKER {kind or '(none)'!r} (expected INTORG or INTEND)")
+            self.marker(tokens)
             return
+        raw, items = self.column_fields(line, tokens)
+        col = self.column(raw)
+        for row, text in self.pairs(items, "COLUMNS"):
+            self.column_entry(col, row, self.number(text, f"column {raw!r}, row {row!r}"))
+
+    def marker(self, tokens: list[str]) -> None:
+        """A ``MARKER`` line: open (``INTORG``) or close (``INTEND``) a block of integers."""
+        kind = tokens[2].strip("'").upper() if len(tokens) >= 3 else ""
+        if kind == "INTORG":
+            self.in_marker, self.marker_line = True, self.lineno
+        elif kind == "INTEND":
+            self.in_marker = False
+        else:
+            raise self.error(f"unknown MARKER {kind or '(none)'!r} (expected INTORG or INTEND)")
+
+    def column_fields(self, line: str, tokens: list[str]) -> tuple[str, list[str]]:
+        """The column's raw name and the ``row value`` items of a COLUMNS line."""
         if self.fixed:
             f = self.fields(line)
             if f[0]:
@@ -619,6 +661,10 @@ class _Reader:
             raw, items = tokens[0], tokens[1:]
         if not raw:
             raise self.error("missing column name")
+        return raw, items
+
+    def column(self, raw: str) -> _Col:
+        """The column a COLUMNS line is about: the current one, or a new one after it."""
         if not self.cols or self.cols[-1].raw != raw:
             if raw in self.col_raw:
                 raise self.error(
@@ -627,101 +673,88 @@ class _Reader:
                 )
             self.col_raw[raw] = len(self.cols)
             self.cols.append(_Col(raw, self.clean(raw, self.col_used, "column"), self.in_marker))
-        col = self.cols[-1]
-        for row, text in self.pairs(items, "COLUMNS"):
-            value = self.number(text, f"column {raw!r}, row {row!r}")
-            if row == self.obj_row:
-                if col.objective_seen:
-                    raise self.error(f"duplicate entry for column {raw!r} in the objective")
-                col.objective, col.objective_seen = value, True
-                continue
-            i = self.row_raw.get(row)
-            if i is None:
-                raise self.error(f"column {raw!r} refers to unknown row {row!r}")
-            if i in col.rows:
-                raise self.error(f"duplicate entry for column {raw!r} in row {row!r}")
-            col.rows[i] = value
+        return self.cols[-1]
+
+    def column_entry(self, col: _Col, row: str, value: float) -> None:
+        """One ``row value`` of a column: its objective coefficient or a matrix entry."""
+        if row == self.obj_row:
+            if col.objective_seen:
+                raise self.error(f"duplicate entry for column {col.raw!r} in the objective")
+            col.objective, col.objective_seen = value, True
+            return
+        i = self.row_raw.get(row)
+        if i is None:
+            raise self.error(f"column {col.raw!r} refers to unknown row {row!r}")
+        if i in col.rows:
+            raise self.error(f"duplicate entry for column {col.raw!r} in row {row!r}")
+        col.rows[i] = value
 
     def rhs_line(self, line: str) -> None:
+        s = self.section
+        set_name, items = self.rhs_fields(line)
+        if not self.active_set(s, set_name):
+            return
+        for row, text in self.pairs(items, s):
+            value = self.number(text, f"{s} of row {row!r}", bound=True)
+            if row == self.obj_row:
+                self.objective_rhs(row, value)
+            else:
+                self.row_rhs(row, text, value)
+
+    def rhs_fields(self, line: str) -> tuple[str | None, list[str]]:
+        """The set name (None if the line has none) and the ``row value`` items of an RHS or
+        RANGES line."""
         s = self.section
         if self.fixed:
             f = self.fields(line)
             if f[0]:
                 raise self.error(f"{s} line with text in field 1 (columns 2-3)")
-            set_name = f[1] or None
-            items = f[2:6] if (f[4] or f[5]) else f[2:4]
-        else:
-            tokens = line.split()
-            if len(tokens) not in (2, 3, 4, 5):
-                raise self.error(f"{s} line needs '[set] row value [row value]'")
-            set_name = tokens[0] if len(tokens) % 2 else None
-            items = tokens[1:] if len(tokens) % 2 else tokens
-            rows = self.row_raw.keys() | {self.obj_row}
-            if set_name is None and tokens[0] not in rows and tokens[1] in rows:
-                raise self.error(f"{s} line: {tokens[0]!r} is no row, and read as the set "
-                                 f"name it leaves row {tokens[-1]!r} without a value")
-        if not self.active_set(s, set_name):
+            return f[1] or None, (f[2:6] if (f[4] or f[5]) else f[2:4])
+        tokens = line.split()
+        if len(tokens) not in (2, 3, 4, 5):
+            raise self.error(f"{s} line needs '[set] row value [row value]'")
+        set_name = tokens[0] if len(tokens) % 2 else None
+        items = tokens[1:] if len(tokens) % 2 else tokens
+        rows = self.row_raw.keys() | {self.obj_row}
+        if set_name is None and tokens[0] not in rows and tokens[1] in rows:
+            raise self.error(f"{s} line: {tokens[0]!r} is no row, and read as the set "
+                             f"name it leaves row {tokens[-1]!r} without a value")
+        return set_name, items
+
+    def objective_rhs(self, row: str, value: float) -> None:
+        """An RHS (minus the objective constant) or RANGES entry on the objective row."""
+        if self.section == "RANGES":
+            self.warn(f"RANGES entry on the objective row {row!r} ignored")
             return
+        if self.obj_rhs is not None:
+            raise self.error(f"duplicate RHS for the objective row {row!r}")
+        if math.isinf(value):
+            raise self.error(f"infinite RHS on the objective row {row!r}")
+        self.obj_rhs = value
+
+    def row_rhs(self, row: str, text: str, value: float) -> None:
+        """An RHS or RANGES entry on a row other than the objective."""
+        s = self.section
         target = self.rhs if s == "RHS" else self.ranges
-        for row, text in self.pairs(items, s):
-            value = self.number(text, f"{s} of row {row!r}", bound=True)
-            if row == self.obj_row:
-                if s == "RANGES":
-                    self.warn(f"RANGES entry on the objective row {row!r} ignored")
-                    continue
-                if self.obj_rhs is not None:
-                    raise self.error(f"duplicate RHS for the objective row {row!r}")
-                if math.isinf(value):
-                    raise self.error(f"infinite RHS on the objective row {row!r}")
-                self.obj_rhs = value
-                continue
-            i = self.row_raw.get(row)
-            if i is None:
-                raise self.error(f"{s} refers to unknown row {row!r}")
-            if i in target:
-                raise self.error(f"duplicate {s} entry for row {row!r}")
-            if self.row_types[i] == "N":
-                self.warn(f"{s} entry on the free row {row!r} ignored")
-                continue
-            if s == "RHS" and math.isinf(value) and (
-                    self.row_types[i] == "E" or (value > 0) == (self.row_types[i] == "G")):
-                raise self.error(f"RHS {text} of the {self.row_types[i]} row {row!r}: no "
-                                 f"activity meets a side of {value:g}")
-            target[i] = value
+        i = self.row_raw.get(row)
+        if i is None:
+            raise self.error(f"{s} refers to unknown row {row!r}")
+        if i in target:
+            raise self.error(f"duplicate {s} entry for row {row!r}")
+        rtype = self.row_types[i]
+        if rtype == "N":
+            self.warn(f"{s} entry on the free row {row!r} ignored")
+            return
+        if s == "RHS" and math.isinf(value) and (rtype == "E" or (value > 0) == (rtype == "G")):
+            raise self.error(f"RHS {text} of the {rtype} row {row!r}: no "
+                             f"activity meets a side of {value:g}")
+        target[i] = value
 
     def bound_line(self, line: str) -> None:
         if self.fixed:
-            f = self.fields(line)
-            if f[4] or f[5]:
-                raise self.error("BOUNDS line with text beyond field 4 (column 36)")
-            btype, set_name, raw, text = f[0].upper(), f[1] or None, f[2], f[3] or None
-            if not btype:
-                raise self.error("missing bound type")
+            btype, set_name, raw, text = self.fixed_bound_fields(line)
         else:
-            tokens = line.split()
-            btype = tokens[0].upper()
-            rest = tokens[1:]
-            set_name, raw, text = None, "", None
-            if btype in _VALUE_BOUNDS:
-                if len(rest) == 3:
-                    set_name, raw, text = rest
-                elif len(rest) == 2 and rest[1] in self.col_raw and rest[0] not in self.col_raw:
-                    raise self.error(f"{btype} bound on column {rest[1]!r} needs a value")
-                elif len(rest) == 2:
-                    raw, text = rest
-                else:
-                    raise self.error(f"{btype} bound needs '[set] column value'")
-            elif len(rest) == 1:
-                raw = rest[0]
-            elif len(rest) == 2:  # "set column" or "column value": the column names decide
-                if rest[1] in self.col_raw:
-                    set_name, raw = rest
-                else:
-                    raw, text = rest
-            elif len(rest) == 3:
-                set_name, raw, text = rest
-            else:
-                raise self.error(f"{btype} bound needs '[set] column'")
+            btype, set_name, raw, text = self.free_bound_fields(line.split())
         if btype == "SC":
             raise self.error("semi-continuous bounds (SC) are not supported")
         if btype not in _BOUND_TYPES:
@@ -739,14 +772,55 @@ class _Reader:
         col.bound_lines += 1
         col.last_bound_line = self.lineno
         col.binary = False
-        v = 0.0
         if btype in _VALUE_BOUNDS and text is not None:
-            v = self.number(text, f"{btype} bound of column {raw!r}", bound=True)
-        if (btype in ("UP", "UI") and v == -INF) or (btype in ("LO", "LI") and v == INF):
-            side = "upper" if btype in ("UP", "UI") else "lower"
+            self.value_bound(col, btype, text)
+        else:
+            self.flag_bound(col, btype)
+        if btype in ("BV", "LI", "UI"):
+            col.integer = True
+
+    def fixed_bound_fields(self, line: str) -> tuple[str, str | None, str, str | None]:
+        """``(type, set, column, value)`` of a fixed-format BOUNDS line (None when blank)."""
+        f = self.fields(line)
+        if f[4] or f[5]:
+            raise self.error("BOUNDS line with text beyond field 4 (column 36)")
+        btype, set_name, raw, text = f[0].upper(), f[1] or None, f[2], f[3] or None
+        if not btype:
+            raise self.error("missing bound type")
+        return btype, set_name, raw, text
+
+    def free_bound_fields(self, tokens: list[str]) -> tuple[str, str | None, str, str | None]:
+        """``(type, set, column, value)`` of a free-format BOUNDS line: the set name is
+        optional, and told from the column by the column names."""
+        btype, rest = tokens[0].upper(), tokens[1:]
+        if btype in _VALUE_BOUNDS:
+            if len(rest) == 3:
+                return btype, rest[0], rest[1], rest[2]
+            if len(rest) == 2 and rest[1] in self.col_raw and rest[0] not in self.col_raw:
+                raise self.error(f"{btype} bound on column {rest[1]!r} needs a value")
+            if len(rest) == 2:
+                return btype, None, rest[0], rest[1]
+            raise self.error(f"{btype} bound needs '[set] column value'")
+        if len(rest) == 1:
+            return btype, None, rest[0], None
+        if len(rest) == 2:  # "set column" or "column value": the column names decide
+            if rest[1] in self.col_raw:
+                return btype, rest[0], rest[1], None
+            return btype, None, rest[0], rest[1]
+        if len(rest) == 3:
+            return btype, rest[0], rest[1], rest[2]
+        raise self.error(f"{btype} bound needs '[set] column'")
+
+    def value_bound(self, col: _Col, btype: str, text: str) -> None:
+        """A bound with a value: ``UP``, ``UI``, ``LO``, ``LI`` or ``FX``."""
+        raw = col.raw
+        v = self.number(text, f"{btype} bound of column {raw!r}", bound=True)
+        upper = btype in ("UP", "UI")
+        if (upper and v == -INF) or (btype in ("LO", "LI") and v == INF):
+            side = "upper" if upper else "lower"
             raise self.error(f"{btype} bound {text} on column {raw!r}: an infinite {side} "
                              f"bound of that sign ({v:g}) leaves the column no value")
-        if btype in ("UP", "UI"):
+        if upper:
             if v < 0 and col.lower == 0.0 and not col.lower_set:
                 self.warn(
                     f"negative {btype} bound {v:g} on column {raw!r} with the default lower "
@@ -754,22 +828,24 @@ class _Reader:
                 )
                 col.lower = -INF
             col.upper = v
-        elif btype in ("LO", "LI"):
-            col.lower, col.lower_set = v, True
         elif btype == "FX":
             if math.isinf(v):
                 raise self.error(f"infinite FX bound on column {raw!r}")
             col.lower, col.upper, col.lower_set = v, v, True
-        elif btype == "FR":
+        else:
+            col.lower, col.lower_set = v, True
+
+    @staticmethod
+    def flag_bound(col: _Col, btype: str) -> None:
+        """A bound without a value: ``FR``, ``MI``, ``PL`` or ``BV``."""
+        if btype == "FR":
             col.lower, col.upper, col.lower_set = -INF, INF, True
         elif btype == "MI":
             col.lower, col.lower_set = -INF, True
         elif btype == "PL":
             col.upper = INF
-        elif btype == "BV":
+        else:  # BV
             col.lower, col.upper, col.lower_set, col.binary = 0.0, 1.0, True, True
-        if btype in ("BV", "LI", "UI"):
-            col.integer = True
 
     def quad_line(self, line: str) -> None:
         if self.fixed:
@@ -797,11 +873,32 @@ class _Reader:
     # -- the model -----------------------------------------------------------
 
     def build(self) -> Model:
+        self.check_complete()
+        quadratic = self.quadratic_terms()
+        model = Model(self.model_name)
+        try:
+            objective, row_terms = self.add_columns(model)
+            self.add_rows(model, row_terms)
+            c0 = -self.obj_rhs if self.obj_rhs is not None else 0.0
+            model.set_objective(
+                LinExpr(objective, c0),
+                "maximize" if self.maximize else "minimize",
+                quadratic=quadratic or None,
+            )
+        except ModelError as exc:
+            raise self.error(str(exc), None) from None
+        return model
+
+    def check_complete(self) -> None:
+        """Refuse a file without ROWS or COLUMNS, or whose OBJNAME named no objective."""
         if "ROWS" not in self.seen or "COLUMNS" not in self.seen:
             raise self.error("no ROWS or COLUMNS section", None)
         if self.objname is not None and self.obj_row != self.objname:
             raise self.error(f"OBJNAME {self.objname!r} names no N row read as the objective "
                              "(it must come before ROWS)", self.objname_line)
+
+    def quadratic_terms(self) -> dict[tuple[int, int], float]:
+        """The model's Q (of ``xᵀQx``) from the file's P (of ``½ xᵀPx``)."""
         quadratic: dict[tuple[int, int], float] = {}
         if self.quad_kind == "QUADOBJ":
             for (i, j), v in self.quad.items():
@@ -817,50 +914,52 @@ class _Reader:
                         self.quad_lines[(i, j)],
                     )
                 quadratic[(i, j)] = v / 2
-        model = Model(self.model_name)
+        return quadratic
+
+    def add_columns(self, model: Model) -> tuple[dict[int, float], list[dict[int, float]]]:
+        """Add the columns to ``model``; return the objective and each row's terms."""
         descriptions, groups = self.comments["columns"], self.comments["groups"]
         objective: dict[int, float] = {}
         row_terms: list[dict[int, float]] = [{} for _ in self.row_names]
-        try:
-            for j, col in enumerate(self.cols):
-                kind = Kind.INTEGER if col.integer else Kind.CONTINUOUS
-                lower, upper = col.lower, col.upper
-                if col.integer and (col.binary or col.bound_lines == 0):
-                    kind = Kind.BINARY
-                    if col.bound_lines == 0:
-                        lower, upper = 0.0, 1.0
-                if lower > upper:
-                    raise self.error(
-                        f"column {col.raw!r}: lower bound {lower:g} above upper bound {upper:g}",
-                        col.last_bound_line,
-                    )
-                model.add_column(
-                    col.name,
-                    lower,
-                    upper,
-                    kind,
-                    description=descriptions.get(col.name, ""),
-                    group=groups.get(col.name),
-                )
-                if col.objective:
-                    objective[j] = col.objective
-                for i, v in col.rows.items():
-                    row_terms[i][j] = v
-            provenance = self.comments["rows"]
-            for i, label in enumerate(self.row_names):
-                lo, hi = self.row_bounds(i)
-                model.add_range(
-                    LinExpr(row_terms[i]), lo, hi, label=label, provenance=provenance.get(label, "")
-                )
-            c0 = -self.obj_rhs if self.obj_rhs is not None else 0.0
-            model.set_objective(
-                LinExpr(objective, c0),
-                "maximize" if self.maximize else "minimize",
-                quadratic=quadratic or None,
+        for j, col in enumerate(self.cols):
+            kind, lower, upper = self.column_bounds(col)
+            model.add_column(
+                col.name,
+                lower,
+                upper,
+                kind,
+                description=descriptions.get(col.name, ""),
+                group=groups.get(col.name),
             )
-        except ModelError as exc:
-            raise self.error(str(exc), None) from None
-        return model
+            if col.objective:
+                objective[j] = col.objective
+            for i, v in col.rows.items():
+                row_terms[i][j] = v
+        return objective, row_terms
+
+    def column_bounds(self, col: _Col) -> tuple[Kind, float, float]:
+        """A column's kind and bounds: an integer column that no bound names is binary."""
+        kind = Kind.INTEGER if col.integer else Kind.CONTINUOUS
+        lower, upper = col.lower, col.upper
+        if col.integer and (col.binary or col.bound_lines == 0):
+            kind = Kind.BINARY
+            if col.bound_lines == 0:
+                lower, upper = 0.0, 1.0
+        if lower > upper:
+            raise self.error(
+                f"column {col.raw!r}: lower bound {lower:g} above upper bound {upper:g}",
+                col.last_bound_line,
+            )
+        return kind, lower, upper
+
+    def add_rows(self, model: Model, row_terms: list[dict[int, float]]) -> None:
+        """Add the rows (all but the objective) to ``model``, with their provenance."""
+        provenance = self.comments["rows"]
+        for i, label in enumerate(self.row_names):
+            lo, hi = self.row_bounds(i)
+            model.add_range(
+                LinExpr(row_terms[i]), lo, hi, label=label, provenance=provenance.get(label, "")
+            )
 
     def row_bounds(self, i: int) -> tuple[float, float]:
         rtype = self.row_types[i]
@@ -984,17 +1083,26 @@ class _Writer:
 
     def run(self) -> str:
         model, mf = self.model, self.model.matrix()
-        names = mf.col_names
-        for name in names:
+        for name in mf.col_names:
             self.name(name, "column")
         for label in mf.row_names:
             self.name(label, "row")
-        obj = "obj"
-        taken = set(mf.row_names)
-        k = 1
-        while obj in taken:
-            obj, k = f"obj{k}", k + 1
-        out = self.out
+        obj = _free_name("obj", set(mf.row_names))
+        self.write_head(mf)
+        sides = self.write_rows(mf, obj)
+        columns = model.columns()
+        self.write_column_comments(columns)
+        self.write_columns(mf, obj)
+        self.write_sides(mf, sides, obj)
+        self.write_bounds(mf, columns)
+        self.write_quadratic(mf)
+        self.out.append("ENDATA")
+        self.warn_inexact()
+        return "\n".join(self.out) + "\n"
+
+    def write_head(self, mf: MatrixForm) -> None:
+        """The two comment lines that say what the file holds, ``NAME`` and ``OBJSENSE``."""
+        model, out = self.model, self.out
         out.append(f"* {model.name}: written by milp.mps ({'fixed' if self.fixed else 'free'} MPS)")
         out.append(
             f"* {mf.n} columns ({int(mf.integrality.sum())} integer), {mf.m} rows, "
@@ -1004,12 +1112,11 @@ class _Writer:
         out.append(f"NAME          {model_name}" if self.fixed else f"NAME {model_name}")
         if mf.maximize:
             out += ["OBJSENSE", "    MAX"]
-        rows = model.rows()
-        provenance = [(r.label, r.provenance) for r in rows if r.provenance]
-        if provenance:
-            out.append("* " + _ROW_BLOCK)
-            out += [f"*   {label}: {_one_line(p)}" for label, p in provenance]
-        out.append("ROWS")
+
+    def write_rows(self, mf: MatrixForm, obj: str) -> list[tuple[str, float, float | None]]:
+        """The row provenance comments and ``ROWS``; return each row's ``(type, rhs, range)``."""
+        self.comment_block(_ROW_BLOCK, [(r.label, r.provenance) for r in self.model.rows()])
+        self.out.append("ROWS")
         self.line("N", obj)
         sides = [
             self.row_side(float(lo), float(hi))
@@ -1017,19 +1124,26 @@ class _Writer:
         ]
         for (t, _, _), label in zip(sides, mf.row_names, strict=True):
             self.line(t, label)
-        columns = model.columns()
-        described = [(c.name, c.description) for c in columns if c.description]
-        if described:
-            out.append("* " + _COL_BLOCK)
-            out += [f"*   {name}: {_one_line(d)}" for name, d in described]
-        grouped = [(c.name, c.group) for c in columns if c.group]
-        if grouped:
-            out.append("* " + _GROUP_BLOCK)
-            out += [f"*   {name}: {_one_line(g)}" for name, g in grouped]
-        out.append("COLUMNS")
+        return sides
+
+    def write_column_comments(self, columns: list[Column]) -> None:
+        """The columns' descriptions and groups, as comments before ``COLUMNS``."""
+        self.comment_block(_COL_BLOCK, [(c.name, c.description) for c in columns])
+        self.comment_block(_GROUP_BLOCK, [(c.name, c.group) for c in columns])
+
+    def comment_block(self, title: str, items: list[tuple[str, str | None]]) -> None:
+        """A titled block of ``*   name: text`` comments for the items with a text, if any."""
+        given = [(name, text) for name, text in items if text]
+        if given:
+            self.out.append("* " + title)
+            self.out += [f"*   {name}: {_one_line(text)}" for name, text in given]
+
+    def write_columns(self, mf: MatrixForm, obj: str) -> None:
+        """``COLUMNS``, column by column, with ``MARKER`` lines around each run of integers."""
+        self.out.append("COLUMNS")
         A = mf.A.tocsc()
         in_marker, markers = False, 0
-        for j, name in enumerate(names):
+        for j, name in enumerate(mf.col_names):
             integer = bool(mf.integrality[j])
             if integer != in_marker:
                 markers += 1
@@ -1050,62 +1164,71 @@ class _Writer:
         if in_marker:
             markers += 1
             self.line("", f"MARKER{markers:02d}", "'MARKER'", "", "'INTEND'")
-        rhs = [(label, v) for label, (_, v, _) in zip(mf.row_names, sides, strict=True) if v]
-        ranges = [(label, r) for label, (_, _, r) in zip(mf.row_names, sides, strict=True) if r]
+
+    def write_sides(self, mf: MatrixForm, sides: list[tuple[str, float, float | None]],
+                    obj: str) -> None:
+        """``RHS`` (with minus the objective constant) and ``RANGES``, each if not empty."""
+        labels = mf.row_names
+        rhs = [(label, v) for label, (_, v, _) in zip(labels, sides, strict=True) if v]
+        ranges = [(label, r) for label, (_, _, r) in zip(labels, sides, strict=True) if r]
         if mf.c0 != 0.0 or rhs:
-            out.append("RHS")
+            self.out.append("RHS")
             if mf.c0 != 0.0:
                 self.line("", "RHS", obj, self.num(-mf.c0))
             for label, v in rhs:
                 self.line("", "RHS", label, self.num(v))
         if ranges:
-            out.append("RANGES")
+            self.out.append("RANGES")
             for label, v in ranges:
                 self.line("", "RNG", label, self.num(v))
+
+    def write_bounds(self, mf: MatrixForm, columns: list[Column]) -> None:
+        """``BOUNDS``, if any column needs a line."""
         bounds = []
         for col in columns:
             integer = bool(mf.integrality[col.index])
             bounds += self.bounds(col.name, col.lower, col.upper, col.kind, integer)
         if bounds:
-            out.append("BOUNDS")
+            self.out.append("BOUNDS")
             for btype, name, v in bounds:
                 self.line(btype, "BND", name, "" if v is None else self.num(v))
-        if mf.Q is not None:
-            P = (2.0 * mf.Q).tocoo()  # MPS means ½ xᵀPx, the model xᵀQx
-            entries = sorted(
-                (int(j), int(i), float(v))
-                for i, j, v in zip(P.row, P.col, P.data, strict=True)
-                if i >= j and v
-            )
-            if entries:
-                out.append("QUADOBJ")
-                for j, i, v in entries:
-                    self.line("", names[j], names[i], self.num(v))
-        out.append("ENDATA")
+
+    def write_quadratic(self, mf: MatrixForm) -> None:
+        """``QUADOBJ``: the lower triangle of P = 2 Q, if Q has an entry."""
+        if mf.Q is None:
+            return
+        P = (2.0 * mf.Q).tocoo()  # MPS means ½ xᵀPx, the model xᵀQx
+        entries = sorted(
+            (int(j), int(i), float(v))
+            for i, j, v in zip(P.row, P.col, P.data, strict=True)
+            if i >= j and v
+        )
+        if entries:
+            self.out.append("QUADOBJ")
+            names = mf.col_names
+            for j, i, v in entries:
+                self.line("", names[j], names[i], self.num(v))
+
+    def warn_inexact(self) -> None:
+        """One warning for range rows read back off, one for numbers rounded (fixed format)."""
+        # stacklevel 4: this method, run, format_mps, and its caller.
         if self.inexact_ranges:
             warnings.warn(
                 f"MPS RANGES: {self.inexact_ranges} range rows whose upper side lower + R "
                 "cannot be written exactly (they read back a few ulps off)",
                 MpsWarning,
-                stacklevel=3,
+                stacklevel=4,
             )
         if self.rounded:
             warnings.warn(
                 f"fixed MPS: {self.rounded} numbers rounded to 12 characters "
                 f"(largest relative change {self.worst:.2g}); use fmt='free' for exact numbers",
                 MpsWarning,
-                stacklevel=3,
+                stacklevel=4,
             )
-        return "\n".join(out) + "\n"
 
     def row_side(self, lo: float, hi: float) -> tuple[str, float, float | None]:
-        """A row's MPS ``(type, rhs, range)``, chosen so that it reads back exactly.
-
-        A range row is ``G`` with ``[rhs, rhs + R]`` or ``L`` with ``[rhs - R, rhs]``;
-        the reader computes the far side in floating point, so R is searched
-        (``hi - lo``, its neighbouring floats and, in fixed format, its short
-        decimal forms) until ``rhs ± R`` gives the far side exactly.
-        """
+        """A row's MPS ``(type, rhs, range)``, chosen so that it reads back exactly."""
         if lo == -INF and hi == INF:
             return "N", 0.0, None
         if lo == -INF:
@@ -1114,16 +1237,19 @@ class _Writer:
             return "G", lo, None
         if lo == hi:
             return "E", lo, None
+        return self.range_side(lo, hi)
+
+    def range_side(self, lo: float, hi: float) -> tuple[str, float, float]:
+        """The ``(type, rhs, range)`` of a range row ``lo <= a·x <= hi``.
+
+        A range row is ``G`` with ``[rhs, rhs + R]`` or ``L`` with ``[rhs - R, rhs]``;
+        the reader computes the far side in floating point, so R is searched
+        (``hi - lo``, its neighbouring floats and, in fixed format, its short
+        decimal forms) until ``rhs ± R`` gives the far side exactly.
+        """
         r = hi - lo
-        candidates = [r]
-        up = down = r
-        for _ in range(4):
-            up, down = math.nextafter(up, INF), math.nextafter(down, -INF)
-            candidates += [up, down]
-        if self.fixed:
-            candidates += [float(f"{r:.{d}g}") for d in range(12, 0, -1)]
         lo_w, hi_w = float(self.text(lo)), float(self.text(hi))
-        for c in candidates:
+        for c in self.range_candidates(r):
             c_w = float(self.text(c))
             if c_w <= 0:
                 continue
@@ -1135,6 +1261,18 @@ class _Writer:
         # side, of the magnitude of R, is off by at most 2 ulps.
         self.inexact_ranges += 1
         return ("G", lo, r) if abs(lo) <= abs(hi) else ("L", hi, r)
+
+    def range_candidates(self, r: float) -> list[float]:
+        """The R to try for a range of width ``r``: itself, its 4 nearest floats on each side
+        and, in fixed format, its decimal forms of 12 down to 1 digits."""
+        candidates = [r]
+        up = down = r
+        for _ in range(4):
+            up, down = math.nextafter(up, INF), math.nextafter(down, -INF)
+            candidates += [up, down]
+        if self.fixed:
+            candidates += [float(f"{r:.{d}g}") for d in range(12, 0, -1)]
+        return candidates
 
     def bounds(
         self, name: str, lo: float, hi: float, kind: Kind, integer: bool
@@ -1156,6 +1294,14 @@ class _Writer:
         elif integer:
             out.append(("PL", name, None))  # without it an integer column would read as binary
         return out
+
+
+def _free_name(name: str, taken: set[str]) -> str:
+    """``name``, or the first of ``name1``, ``name2``, ... not in ``taken``."""
+    out, k = name, 1
+    while out in taken:
+        out, k = f"{name}{k}", k + 1
+    return out
 
 
 def _one_line(text: str) -> str:

@@ -677,6 +677,20 @@ def test_range_row_without_exact_encoding_warns_and_stays_within_2_ulps():
     np.testing.assert_array_max_ulp(back.upper, hi, maxulp=2)
 
 
+def test_writer_warnings_point_at_the_caller():
+    # The line a warning names is the caller's (of format_mps), not one inside milp.mps.
+    m = Model("where")
+    x = m.add_column("x", 0, 1)
+    m.add_range(x, -488509.0, 560067.3424716162, label="r")  # no exact R
+    m.set_objective(x * (1 / 3))  # rounded in fixed format
+    for fmt, count in (("free", 1), ("fixed", 2)):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", MpsWarning)
+            format_mps(m, fmt=fmt)
+        assert len(caught) == count
+        assert all(w.filename == __file__ for w in caught), [w.filename for w in caught]
+
+
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(random_models(numbers=short))
 def test_round_trip_random_fixed(model):
