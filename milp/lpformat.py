@@ -46,7 +46,7 @@ from pathlib import Path
 import numpy as np
 
 from .atomic import write_bytes
-from .model import Kind, Model
+from .model import Column, Kind, MatrixForm, Model, Row
 
 __all__ = ["format_lp", "lp_name", "write_lp"]
 
@@ -150,41 +150,77 @@ def format_lp(model: Model) -> str:
     mf = model.matrix()
     columns = model.columns()
     rows = model.rows()
+    cols, labels, obj = _lp_names(columns, rows)
+    out: list[str] = [
+        f"\\ {model.name}: written by milp.lpformat (CPLEX LP format)",
+        f"\\ {mf.n} columns ({int(mf.integrality.sum())} integer), {mf.m} rows, "
+        f"{mf.A.nnz} nonzeros",
+    ]
+    out += _column_comments(columns, cols)
+    out.append("Maximize" if mf.maximize else "Minimize")
+    out += _wrap(f" {obj}:", _objective_pieces(mf, cols))
+    out.append("Subject To")
+    for r, label in zip(rows, labels, strict=True):
+        out += _row_lines(r, label, cols)
+    out.append("Bounds")
+    bounds, generals, binaries = _bound_lines(columns, cols)
+    out += bounds
+    if generals:
+        out.append("Generals")
+        out += _wrap("", generals)
+    if binaries:
+        out.append("Binaries")
+        out += _wrap("", binaries)
+    out.append("End")
+    return "\n".join(out) + "\n"
+
+
+def _lp_names(columns: list[Column], rows: list[Row]) -> tuple[list[str], list[str], str]:
+    """The LP names of the columns, of the rows and of the objective."""
     col_names = _Names()
     cols = [col_names.add(c.name) for c in columns]
     row_names = _Names()
     labels = []
     for r in rows:
         if r.sense == "range":  # written as two rows <base>.lo and <base>.hi
-            base = row_names.add(r.label)
-            k = 1
-            while {f"{base}.lo", f"{base}.hi"} & row_names.taken:
-                base, k = f"{lp_name(r.label)}~{k}", k + 1
-            row_names.taken.update({base, f"{base}.lo", f"{base}.hi"})
-            if base != r.label and (base, r.label) not in row_names.renamed:
-                row_names.renamed.append((base, r.label))
-            labels.append(base)
+            labels.append(_range_base(row_names, r.label))
         else:
             labels.append(row_names.add(r.label))
     obj, k = "obj", 1
     while obj in row_names.taken:
         obj, k = f"obj{k}", k + 1
+    return cols, labels, obj
 
-    out: list[str] = [
-        f"\\ {model.name}: written by milp.lpformat (CPLEX LP format)",
-        f"\\ {mf.n} columns ({int(mf.integrality.sum())} integer), {mf.m} rows, "
-        f"{mf.A.nnz} nonzeros",
-    ]
+
+def _range_base(row_names: _Names, label: str) -> str:
+    """The base name of a range row, written as the two rows ``<base>.lo`` and ``<base>.hi``:
+    none of the three names taken before."""
+    base = row_names.add(label)
+    k = 1
+    while {f"{base}.lo", f"{base}.hi"} & row_names.taken:
+        base, k = f"{lp_name(label)}~{k}", k + 1
+    row_names.taken.update({base, f"{base}.lo", f"{base}.hi"})
+    if base != label and (base, label) not in row_names.renamed:
+        row_names.renamed.append((base, label))
+    return base
+
+
+def _column_comments(columns: list[Column], cols: list[str]) -> list[str]:
+    """The comment block on the columns with a description, a group or a new name."""
     described = [(name, c) for name, c in zip(cols, columns, strict=True)
                  if c.description or c.group or name != c.name]
-    if described:
-        out.append("\\ Columns (name: description [group]):")
-        for name, c in described:
-            group = f" [{_one_line(c.group)}]" if c.group else ""
-            original = f" (name {c.name})" if name != c.name else ""
-            out.append(f"\\   {name}{original}: {_one_line(c.description)}{group}")
+    if not described:
+        return []
+    out = ["\\ Columns (name: description [group]):"]
+    for name, c in described:
+        group = f" [{_one_line(c.group)}]" if c.group else ""
+        original = f" (name {c.name})" if name != c.name else ""
+        out.append(f"\\   {name}{original}: {_one_line(c.description)}{group}")
+    return out
 
-    out.append("Maximize" if mf.maximize else "Minimize")
+
+def _objective_pieces(mf: MatrixForm, cols: list[str]) -> list[str]:
+    """The objective's terms: linear, the constant, then ``[ quadratic ] / 2``."""
     obj_terms = [(float(mf.c[j]), cols[j]) for j in np.flatnonzero(mf.c)]
     pieces = _terms(obj_terms)
     if mf.c0 != 0.0:
@@ -202,33 +238,45 @@ def format_lp(model: Model) -> str:
             pieces += ["+ [" if pieces else "[", *_terms(quad), "] / 2"]
     if not pieces:
         pieces = [f"0 {cols[0]}"] if cols else []
-    out += _wrap(f" {obj}:", pieces)
+    return pieces
 
-    out.append("Subject To")
-    for r, label in zip(rows, labels, strict=True):
-        original = f"name {r.label}" if label != r.label else ""
-        comment = "; ".join(t for t in (original, _one_line(r.provenance)) if t)
-        if comment:
-            out.append(f"\\ {comment}")
-        coefs = [(a, cols[j]) for j, a in sorted(r.coefficients.items())]
-        pieces = _terms(coefs) if coefs else [f"0 {cols[0]}"]
-        sense = r.sense
-        if sense == "range":
-            out.append(f"\\ {label}: the range {_num(r.lower)} <= ... <= {_num(r.upper)} "
-                       "as two rows")
-            out += _wrap(f" {label}.lo:", pieces, f">= {_num(r.lower)}")
-            out += _wrap(f" {label}.hi:", pieces, f"<= {_num(r.upper)}")
-        elif sense == "==":
-            out += _wrap(f" {label}:", pieces, f"= {_num(r.lower)}")
-        elif sense == "<=":
-            out += _wrap(f" {label}:", pieces, f"<= {_num(r.upper)}")
-        elif sense == ">=":
-            out += _wrap(f" {label}:", pieces, f">= {_num(r.lower)}")
-        else:  # free row: nothing binds, but the row (and its label) is kept
-            out += _wrap(f" {label}:", pieces, ">= -inf")
 
-    out.append("Bounds")
-    generals, binaries = [], []
+def _row_lines(r: Row, label: str, cols: list[str]) -> list[str]:
+    """One row under ``Subject To``, after its comment (a new name, the provenance); a range
+    row as two rows."""
+    out = []
+    original = f"name {r.label}" if label != r.label else ""
+    comment = "; ".join(t for t in (original, _one_line(r.provenance)) if t)
+    if comment:
+        out.append(f"\\ {comment}")
+    coefs = [(a, cols[j]) for j, a in sorted(r.coefficients.items())]
+    pieces = _terms(coefs) if coefs else [f"0 {cols[0]}"]
+    if r.sense == "range":
+        out.append(f"\\ {label}: the range {_num(r.lower)} <= ... <= {_num(r.upper)} "
+                   "as two rows")
+        out += _wrap(f" {label}.lo:", pieces, f">= {_num(r.lower)}")
+        out += _wrap(f" {label}.hi:", pieces, f"<= {_num(r.upper)}")
+        return out
+    return out + _wrap(f" {label}:", pieces, _side(r))
+
+
+def _side(r: Row) -> str:
+    """The right-hand side of a one-sided row; ``>= -inf`` for a free row (it binds nothing,
+    but the row and its label are kept)."""
+    if r.sense == "==":
+        return f"= {_num(r.lower)}"
+    if r.sense == "<=":
+        return f"<= {_num(r.upper)}"
+    if r.sense == ">=":
+        return f">= {_num(r.lower)}"
+    return ">= -inf"
+
+
+def _bound_lines(columns: list[Column], cols: list[str]) -> tuple[list[str], list[str],
+                                                                  list[str]]:
+    """The ``Bounds`` lines of every column but the binaries, and the names to list under
+    ``Generals`` and ``Binaries``."""
+    out, generals, binaries = [], [], []
     for name, c in zip(cols, columns, strict=True):
         lo, hi = c.lower, c.upper
         if c.kind is Kind.BINARY and lo == 0.0 and hi == 1.0:
@@ -244,14 +292,7 @@ def format_lp(model: Model) -> str:
             out.append(f" {name} >= {_num(lo)}")
         else:
             out.append(f" {_num(lo)} <= {name} <= {_num(hi)}")
-    if generals:
-        out.append("Generals")
-        out += _wrap("", generals)
-    if binaries:
-        out.append("Binaries")
-        out += _wrap("", binaries)
-    out.append("End")
-    return "\n".join(out) + "\n"
+    return out, generals, binaries
 
 
 def write_lp(model: Model, path: str | Path) -> None:
