@@ -128,7 +128,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
+    _add_solve_command(sub)
+    _add_stats_command(sub)
+    return parser
 
+
+def _add_solve_command(sub: Any) -> None:
+    """The ``solve`` subcommand; its arguments in the order ``--help`` lists them."""
     solve = sub.add_parser(
         "solve",
         help="solve an MPS file",
@@ -143,6 +149,21 @@ def build_parser() -> argparse.ArgumentParser:
     solve.add_argument(
         "--json", action="store_true", help="print one JSON object instead of text lines"
     )
+    _add_limit_arguments(solve)
+    _add_solver_arguments(solve)
+    _add_output_arguments(solve)
+    solve.add_argument(
+        "--textbook",
+        action="store_true",
+        help="the textbook branch-and-bound: best-bound, most-fractional, no presolve, "
+        "cuts, heuristics or propagation (see below); with --compare, for its "
+        "branch-and-bound; not available with --oracle",
+    )
+    solve.set_defaults(run=_run_solve)
+
+
+def _add_limit_arguments(solve: argparse.ArgumentParser) -> None:
+    """``--time-limit``, ``--node-limit`` and ``--gap``: when the solve stops."""
     solve.add_argument(
         "--time-limit",
         metavar="S",
@@ -166,6 +187,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="stop once |objective - bound| <= REL * max(1, |objective|); "
         "default 0: prove optimality",
     )
+
+
+def _add_solver_arguments(solve: argparse.ArgumentParser) -> None:
+    """``--oracle`` and ``--compare``: which solver answers."""
     solve.add_argument(
         "--oracle",
         action="store_true",
@@ -178,6 +203,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="solve with both the branch-and-bound and the oracle and say whether they "
         "agree, or which is right (see below)",
     )
+
+
+def _add_output_arguments(solve: argparse.ArgumentParser) -> None:
+    """``--log``, ``--tree`` and ``--tree-json``: the files a solve can write."""
     solve.add_argument(
         "--log",
         metavar="FILE",
@@ -199,15 +228,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="write the search tree's nodes to FILE as JSON (keys below); not available "
         "with --oracle or --compare",
     )
-    solve.add_argument(
-        "--textbook",
-        action="store_true",
-        help="the textbook branch-and-bound: best-bound, most-fractional, no presolve, "
-        "cuts, heuristics or propagation (see below); with --compare, for its "
-        "branch-and-bound; not available with --oracle",
-    )
-    solve.set_defaults(run=_run_solve)
 
+
+def _add_stats_command(sub: Any) -> None:
+    """The ``stats`` subcommand."""
     stats = sub.add_parser(
         "stats",
         help="print an MPS file's matrix statistics and numerical warnings",
@@ -222,7 +246,6 @@ def build_parser() -> argparse.ArgumentParser:
     stats.add_argument("file", metavar="FILE", help="the MPS file (.mps or .mps.gz)")
     stats.add_argument("--json", action="store_true", help="print one JSON object")
     stats.set_defaults(run=_run_stats)
-    return parser
 
 
 def _read(path: str) -> Model:
@@ -282,13 +305,26 @@ def solve_file(
 
 
 def _run_solve(args: argparse.Namespace) -> int:
+    _refuse_bad_combinations(args)
+    tree_wanted = args.tree is not None or args.tree_json is not None
+    textbook: dict[str, Any] = {}
+    if args.textbook:
+        from .bnb.options import TEXTBOOK
+
+        textbook = dict(TEXTBOOK)
+    _check_output_paths(args)
+    with _log_file(args.log) as log:
+        return _solve_and_print(args, textbook, tree_wanted, log)
+
+
+def _refuse_bad_combinations(args: argparse.Namespace) -> None:
+    """Raise a :class:`_UsageError` for flags that exclude each other."""
     if args.oracle and args.compare:
         raise _UsageError("--oracle and --compare exclude each other (--compare runs both)")
     if args.oracle and args.node_limit is not None:
         raise _UsageError("--node-limit is not available with --oracle")
     if args.oracle and args.log is not None:
         raise _UsageError("--log is not available with --oracle (it logs the branch-and-bound)")
-    tree_wanted = args.tree is not None or args.tree_json is not None
     for flag, given in (("--tree", args.tree), ("--tree-json", args.tree_json)):
         if given is not None and (args.oracle or args.compare):
             raise _UsageError(f"{flag} is not available with "
@@ -297,12 +333,11 @@ def _run_solve(args: argparse.Namespace) -> int:
     if args.textbook and args.oracle:
         raise _UsageError("--textbook is not available with --oracle (it configures the "
                           "branch-and-bound)")
-    textbook: dict[str, Any] = {}
-    if args.textbook:
-        from .bnb.options import TEXTBOOK
 
-        textbook = dict(TEXTBOOK)
-    # Checked before the solve: a bad path found after a long solve loses the solve.
+
+def _check_output_paths(args: argparse.Namespace) -> None:
+    """Check the files to write before the solve: a bad path found after a long solve loses
+    the solve."""
     if args.tree is not None:
         from .treeplot import IMAGE_ENDINGS, check_output_path, require_matplotlib
 
@@ -316,8 +351,6 @@ def _run_solve(args: argparse.Namespace) -> int:
         from .treeplot import check_output_path
 
         check_output_path(args.log, "--log")
-    with _log_file(args.log) as log:
-        return _solve_and_print(args, textbook, tree_wanted, log)
 
 
 @contextlib.contextmanager
