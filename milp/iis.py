@@ -395,61 +395,16 @@ def find_iis(
     """
     start = time.perf_counter()
     tester = _Tester(model, solver or _default_solver(time_limit), lp_first, int_tol)
-    n, m = model.num_columns, model.num_rows
-    cols = list(candidate_bound_columns(model) if bound_columns is None else bound_columns)
-    names = model.column_names
-    labels = model.row_labels
-    bound_elems = [Element("bounds", j, names[j]) for j in sorted(set(cols))]
-    row_elems = [Element("row", i, labels[i]) for i in range(m)]
-    elements = bound_elems + row_elems if bounds_first else row_elems + bound_elems
-
-    def infeasible_with(kept: set[Element]) -> bool:
-        rows = np.zeros(m, dtype=bool)
-        free = np.zeros(n, dtype=bool)
-        free[[e.index for e in bound_elems]] = True
-        for e in kept:
-            if e.kind == "row":
-                rows[e.index] = True
-            else:
-                free[e.index] = False
-        return tester.infeasible(rows, free)
-
-    everything = set(elements)
-    if not infeasible_with(everything):
+    elements, bound_elems = _candidates(model, bound_columns, bounds_first)
+    infeasible_with = _kept_test(tester, model, bound_elems)
+    if not infeasible_with(set(elements)):
         raise IISError(
             f"model {model.name!r} is feasible (or its infeasibility could not be shown): "
             "it has no irreducible infeasible subset"
         )
-    survivors = list(elements)
-    position = {e: k for k, e in enumerate(elements)}
-    levels: list[list[str]] = []
     refine = refine or not group_by  # without groups, single elements are the only level
     keys = list(group_by) + ([lambda e: f"{e.kind}:{e.index}"] if refine else [])
-    previous: list[frozenset[Element]] = [frozenset(survivors)]
-    for level, key in enumerate(keys):
-        groups: dict[str, list[Element]] = {}
-        for e in survivors:
-            groups.setdefault(key(e), []).append(e)
-        alive = set(survivors)
-        # A group that is a whole kept group of the level above is still needed: dropping it
-        # from a smaller set than the one it was tested in leaves that set feasible too.
-        known = [g for g, members in groups.items() if frozenset(members) in previous]
-
-        def without(dropped: set[str], groups=groups, alive=alive) -> bool:
-            gone = {e for g in dropped for e in groups[g]}
-            return infeasible_with(alive - gone)
-
-        order = list(groups)
-        if largest_first:
-            # Big groups first: dropping them early makes the later tests small (fast), and
-            # the explanation ends up in few, small groups.
-            order.sort(key=lambda g: (groups[g][0].kind != "bounds", -len(groups[g])))
-        kept_groups = deletion_filter(order, without, keep=known if level else ())
-        previous = [frozenset(groups[g]) for g in kept_groups]
-        survivors = [e for g in kept_groups for e in groups[g]]
-        survivors.sort(key=position.__getitem__)
-        if not (refine and level == len(keys) - 1):
-            levels.append(kept_groups)
+    survivors, levels = _filter_levels(elements, keys, infeasible_with, largest_first, refine)
     if refine:
         groups_out = [str(e) for e in survivors]
         irreducible = "elements"
@@ -467,3 +422,90 @@ def find_iis(
         seconds=time.perf_counter() - start,
         levels=levels,
     )
+
+
+def _candidates(model: Model, bound_columns: Iterable[int] | None,
+                bounds_first: bool) -> tuple[list[Element], list[Element]]:
+    """The candidate elements in the order they are tried, and those that are bounds."""
+    cols = list(candidate_bound_columns(model) if bound_columns is None else bound_columns)
+    names = model.column_names
+    labels = model.row_labels
+    bound_elems = [Element("bounds", j, names[j]) for j in sorted(set(cols))]
+    row_elems = [Element("row", i, labels[i]) for i in range(model.num_rows)]
+    elements = bound_elems + row_elems if bounds_first else row_elems + bound_elems
+    return elements, bound_elems
+
+
+def _kept_test(tester: _Tester, model: Model,
+               bound_elems: list[Element]) -> Callable[[set[Element]], bool]:
+    """``infeasible_with(kept)``: whether the model is infeasible with only the rows in
+    ``kept``, and the candidate bounds not in ``kept`` made free."""
+    n, m = model.num_columns, model.num_rows
+
+    def infeasible_with(kept: set[Element]) -> bool:
+        rows = np.zeros(m, dtype=bool)
+        free = np.zeros(n, dtype=bool)
+        free[[e.index for e in bound_elems]] = True
+        for e in kept:
+            if e.kind == "row":
+                rows[e.index] = True
+            else:
+                free[e.index] = False
+        return tester.infeasible(rows, free)
+
+    return infeasible_with
+
+
+def _filter_levels(
+    elements: list[Element],
+    keys: list[Callable[[Element], str]],
+    infeasible_with: Callable[[set[Element]], bool],
+    largest_first: bool,
+    refine: bool,
+) -> tuple[list[Element], list[list[str]]]:
+    """Run the filter level by level; return the surviving elements (in model order) and
+    the group keys kept at each level (but the single elements' level of ``refine``)."""
+    survivors = list(elements)
+    position = {e: k for k, e in enumerate(elements)}
+    levels: list[list[str]] = []
+    previous: list[frozenset[Element]] = [frozenset(survivors)]
+    for level, key in enumerate(keys):
+        groups: dict[str, list[Element]] = {}
+        for e in survivors:
+            groups.setdefault(key(e), []).append(e)
+        kept_groups = _filter_groups(groups, set(survivors), previous if level else None,
+                                     infeasible_with, largest_first)
+        previous = [frozenset(groups[g]) for g in kept_groups]
+        survivors = [e for g in kept_groups for e in groups[g]]
+        survivors.sort(key=position.__getitem__)
+        if not (refine and level == len(keys) - 1):
+            levels.append(kept_groups)
+    return survivors, levels
+
+
+def _filter_groups(
+    groups: dict[str, list[Element]],
+    alive: set[Element],
+    previous: list[frozenset[Element]] | None,
+    infeasible_with: Callable[[set[Element]], bool],
+    largest_first: bool,
+) -> list[str]:
+    """One level of the filter: the keys of the groups kept, each dropped or kept whole.
+
+    ``previous`` holds the groups kept at the level above (None at the first level).
+    """
+    # A group that is a whole kept group of the level above is still needed: dropping it
+    # from a smaller set than the one it was tested in leaves that set feasible too.
+    known = ([g for g, members in groups.items() if frozenset(members) in previous]
+             if previous is not None else ())
+
+    def without(dropped: set[str]) -> bool:
+        gone = {e for g in dropped for e in groups[g]}
+        return infeasible_with(alive - gone)
+
+    order = list(groups)
+    if largest_first:
+        # Big groups first: dropping them early makes the later tests small (fast), and
+        # the explanation ends up in few, small groups.
+        order.sort(key=lambda g: (groups[g][0].kind != "bounds", -len(groups[g])))
+    return deletion_filter(order, without, keep=known)
