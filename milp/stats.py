@@ -227,47 +227,10 @@ def matrix_stats(model: Model, *, feas_tol: float = 1e-6, int_tol: float = 1e-6)
     A = mf.A.tocsr()
     A.sum_duplicates()
     A.eliminate_zeros()
-    absA = abs(A)
-    labels = mf.row_names
     provenance = [r.provenance for r in model.rows()]
-    warnings: list[StatsWarning] = []
-
-    # Per-row max|a| / min|a| over each row's nonzeros.
-    worst_ratio: float | None = None
-    worst_row: str | None = None
-    lengths = np.diff(absA.indptr)
-    filled = np.flatnonzero(lengths)
-    if filled.size:
-        starts = absA.indptr[filled]
-        row_max = np.maximum.reduceat(absA.data, starts)
-        row_min = np.minimum.reduceat(absA.data, starts)
-        ratios = row_max / row_min
-        k = int(np.argmax(ratios))
-        worst_ratio, worst_row = float(ratios[k]), labels[filled[k]]
-        limit = 1.0 / feas_tol
-        for k in sorted(np.flatnonzero(ratios > limit), key=lambda k: -ratios[k]):
-            i = int(filled[k])
-            warnings.append(
-                StatsWarning("dynamic_range", labels[i], provenance[i], float(ratios[k]))
-            )
-
-    # Big coefficients on integer columns, then recorded M not already seen as a coefficient.
-    big_limit = 1.0 / int_tol
-    coo = A.tocoo()
-    mask = integer[coo.col] & (np.abs(coo.data) >= big_limit)
-    seen: set[tuple[str, float]] = set()
-    order = np.argsort(-np.abs(coo.data[mask]), kind="stable")
-    rows_m, cols_m, vals_m = coo.row[mask][order], coo.col[mask][order], coo.data[mask][order]
-    for i, j, v in zip(rows_m, cols_m, vals_m, strict=True):
-        label = labels[int(i)]
-        warnings.append(
-            StatsWarning("big_m", label, provenance[int(i)], float(v), mf.col_names[int(j)])
-        )
-        seen.add((label, abs(float(v))))
-    recorded = [(r, p, v) for r, p, v in model.big_m_values() if abs(v) >= big_limit]
-    for label, prov, v in sorted(recorded, key=lambda t: -abs(t[2])):
-        if (label, abs(v)) not in seen:
-            warnings.append(StatsWarning("big_m", label, prov, float(v)))
+    worst_ratio, worst_row, warnings = _dynamic_range(abs(A), mf.row_names, provenance,
+                                                      1.0 / feas_tol)
+    warnings += _big_m(model, A, integer, provenance, 1.0 / int_tol)
 
     sides = np.concatenate([lo[lo_fin], hi[hi_fin & ~equal]])
     col_bounds = np.concatenate([mf.col_lower, mf.col_upper])
@@ -296,6 +259,51 @@ def matrix_stats(model: Model, *, feas_tol: float = 1e-6, int_tol: float = 1e-6)
         int_tol=int_tol,
         warnings=warnings,
     )
+
+
+def _dynamic_range(absA: Any, labels: Sequence[str], provenance: Sequence[str],
+                   limit: float) -> tuple[float | None, str | None, list[StatsWarning]]:
+    """Each row's max|a| / min|a| over its nonzeros: the worst ratio, its row, and a
+    ``dynamic_range`` warning for each row above ``limit``, largest first."""
+    warnings: list[StatsWarning] = []
+    lengths = np.diff(absA.indptr)
+    filled = np.flatnonzero(lengths)
+    if not filled.size:
+        return None, None, warnings
+    starts = absA.indptr[filled]
+    row_max = np.maximum.reduceat(absA.data, starts)
+    row_min = np.minimum.reduceat(absA.data, starts)
+    ratios = row_max / row_min
+    k = int(np.argmax(ratios))
+    for f in sorted(np.flatnonzero(ratios > limit), key=lambda f: -ratios[f]):
+        i = int(filled[f])
+        warnings.append(StatsWarning("dynamic_range", labels[i], provenance[i], float(ratios[f])))
+    return float(ratios[k]), labels[filled[k]], warnings
+
+
+def _big_m(model: Model, A: Any, integer: np.ndarray, provenance: Sequence[str],
+           big_limit: float) -> list[StatsWarning]:
+    """``big_m`` warnings: coefficients of at least ``big_limit`` on integer columns, largest
+    first, then the recorded M of that size not already seen as a coefficient."""
+    mf = model.matrix()
+    labels = mf.row_names
+    warnings: list[StatsWarning] = []
+    coo = A.tocoo()
+    mask = integer[coo.col] & (np.abs(coo.data) >= big_limit)
+    seen: set[tuple[str, float]] = set()
+    order = np.argsort(-np.abs(coo.data[mask]), kind="stable")
+    rows_m, cols_m, vals_m = coo.row[mask][order], coo.col[mask][order], coo.data[mask][order]
+    for i, j, v in zip(rows_m, cols_m, vals_m, strict=True):
+        label = labels[int(i)]
+        warnings.append(
+            StatsWarning("big_m", label, provenance[int(i)], float(v), mf.col_names[int(j)])
+        )
+        seen.add((label, abs(float(v))))
+    recorded = [(r, p, v) for r, p, v in model.big_m_values() if abs(v) >= big_limit]
+    for label, prov, v in sorted(recorded, key=lambda t: -abs(t[2])):
+        if (label, abs(v)) not in seen:
+            warnings.append(StatsWarning("big_m", label, prov, float(v)))
+    return warnings
 
 
 # ----------------------------------------------------------------------------
