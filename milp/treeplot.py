@@ -23,6 +23,7 @@ from __future__ import annotations
 import json
 import os
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -120,6 +121,8 @@ SLIDE_WIDTH_IN, SLIDE_HEIGHT_IN = 13.33, 7.5
 FONT = {"node": 9.0, "edge": 8.0, "legend": 9.0, "title": 10.0, "note": 8.5, "axis": 9.0}
 """Font sizes [pt]: none below 8, at a figure at most a slide's size."""
 TIE_COLOUR = "#2ca02c"
+_LEGEND_IN = 3.0
+"""The width [in] kept for the legend, right of the tree."""
 
 
 def draw_tree(
@@ -189,33 +192,84 @@ def tree_figure(
     has dashed edges.
     """
     figure_class = _figure_class()
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.collections import LineCollection as line_collection
-    from matplotlib.lines import Line2D
-
     name = label if label is not None else (lambda s: s)
     if not record.nodes:
         raise ValueError("the tree record holds no node")
-    children = record.children()
-    shown, cut_depth = _shown_nodes(record, max_nodes, max_depth)
-    hidden_below = _hidden_counts(children, shown)
-    x = _positions(children, shown)
-    depth_max = max(record.nodes[k].depth for k in shown)
+    view = _TreeView.of(record, max_nodes, max_depth)
+    width, height = _figure_size(view)
+    labels_cut = sum(1 for k in view.shown if record.nodes[k].status == "branched") > max_labels
+    fig, ax, title_text = _figure(figure_class, view, width, height, title, labels_cut)
+    _draw_edges(ax, view)
+    _draw_nodes(ax, view)
+    _finish_axes(ax, view, title_text)
+    left_out = _place_labels(_LabelPlacer(fig, ax), view, name, labels_cut)
+    notes = _notes(record, view.shown, view.cut_depth, view.hidden_below, labels_cut, left_out)
+    if notes:
+        text = "\n".join(_wrap(note, width - 0.3, FONT["note"]) for note in notes)
+        fig.text(0.1 / width, 0.08 / height, text, fontsize=FONT["note"], va="bottom",
+                 ha="left", color="#444444")
+    return fig
+
+
+@dataclass
+class _TreeView:
+    """The part of a tree that is drawn, where each node stands, and the nodes marked."""
+
+    record: TreeRecord
+    children: dict[int, list[int]]
+    shown: set[int]
+    cut_depth: int | None  # the deepest level drawn, None when every node is
+    hidden_below: dict[int, int]  # drawn node -> its undrawn descendants
+    x: dict[int, float]
+    path_ids: set[int]  # the incumbent's path, as far as it is drawn
+    tie_search: set[int]  # drawn nodes below an integer point split further for ties
+
+    @classmethod
+    def of(cls, record: TreeRecord, max_nodes: int, max_depth: int) -> _TreeView:
+        """The view of ``record`` within ``max_nodes`` nodes and ``max_depth`` levels."""
+        children = record.children()
+        shown, cut_depth = _shown_nodes(record, max_nodes, max_depth)
+        split_for_ties = {k for k in shown if _kind(record.nodes[k]) == "integer-split"}
+        return cls(record, children, shown, cut_depth, _hidden_counts(children, shown),
+                   _positions(children, shown), set(record.incumbent_path()) & shown,
+                   _descendants(children, split_for_ties) & shown)
+
+    @property
+    def depth_max(self) -> int:
+        """The deepest level drawn."""
+        return max(self.record.nodes[k].depth for k in self.shown)
+
+    def xy(self, k: int) -> tuple[float, int]:
+        """Where node ``k`` is drawn: its x, and minus its depth."""
+        return self.x[k], -self.record.nodes[k].depth
+
+
+def _figure_size(view: _TreeView) -> tuple[float, float]:
+    """Width and height [in] of the figure: by the leaves and levels drawn, at most a slide."""
+    shown, children = view.shown, view.children
     leaves = sum(1 for k in shown if not any(c in shown for c in children.get(k, [])))
-    legend_in = 3.0
-    width = min(max(8.0, 0.2 * leaves + 1.2 + legend_in), SLIDE_WIDTH_IN)
-    height = min(max(4.5, 0.5 * depth_max + 2.6) + (2.0 if cut_depth is not None else 0.0),
-                 SLIDE_HEIGHT_IN)
+    width = min(max(8.0, 0.2 * leaves + 1.2 + _LEGEND_IN), SLIDE_WIDTH_IN)
+    height = min(max(4.5, 0.5 * view.depth_max + 2.6)
+                 + (2.0 if view.cut_depth is not None else 0.0), SLIDE_HEIGHT_IN)
+    return width, height
+
+
+def _figure(figure_class: Any, view: _TreeView, width: float, height: float,
+            title: str | None, labels_cut: bool) -> tuple[Any, Any, str]:
+    """The figure with room for the title, the legend and the notes; its tree axes (and the
+    depth panel of a cut tree); the title's text."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    record, cut_depth = view.record, view.cut_depth
     fig = figure_class(figsize=(width, height), dpi=DPI)
     FigureCanvasAgg(fig)  # text extents are measured while the labels are placed
     title_text = _wrap(_title(record, title), width - 0.9, FONT["title"])
     title_lines = title_text.count("\n") + 1
-    labels_cut = sum(1 for k in shown if record.nodes[k].status == "branched") > max_labels
     # The notes' room is set before any label is placed (moving the axes afterwards would
     # move the labels): the notes known now and one line for "labels left out".
-    known = _notes(record, shown, cut_depth, hidden_below, labels_cut)
+    known = _notes(record, view.shown, cut_depth, view.hidden_below, labels_cut)
     note_lines = sum(_wrap(n, width - 0.3, FONT["note"]).count("\n") + 1 for n in known) + 1
-    fig.subplots_adjust(left=0.75 / width, right=1.0 - legend_in / width,
+    fig.subplots_adjust(left=0.75 / width, right=1.0 - _LEGEND_IN / width,
                         top=1.0 - (0.25 + 0.2 * title_lines) / height,
                         bottom=((0.6 if cut_depth is not None else 0.3) + 0.17 * note_lines)
                         / height, hspace=0.45)
@@ -225,16 +279,21 @@ def tree_figure(
         grid = fig.add_gridspec(2, 1, height_ratios=(3, 1))
         ax = fig.add_subplot(grid[0])
         _depth_panel(fig.add_subplot(grid[1]), record, cut_depth)
-    path_ids = set(record.incumbent_path()) & shown
-    split_for_ties = {k for k in shown if _kind(record.nodes[k]) == "integer-split"}
-    tie_search = _descendants(children, split_for_ties) & shown
+    return fig, ax, title_text
+
+
+def _draw_edges(ax: Any, view: _TreeView) -> None:
+    """The edges: thin grey, thick on the incumbent's path, dashed in a tie search."""
+    from matplotlib.collections import LineCollection as line_collection
+
+    record, shown = view.record, view.shown
     edges: dict[str, list] = {"tree": [], "path": [], "ties": []}
     for k in shown:
         n = record.nodes[k]
         if n.parent in shown:
-            kind = ("path" if k in path_ids and n.parent in path_ids
-                    else "ties" if k in tie_search else "tree")
-            edges[kind].append([(x[n.parent], -record.nodes[n.parent].depth), (x[k], -n.depth)])
+            kind = ("path" if k in view.path_ids and n.parent in view.path_ids
+                    else "ties" if k in view.tie_search else "tree")
+            edges[kind].append([view.xy(n.parent), view.xy(k)])
     look = {"tree": ("#b0b0b0", 0.8, "solid"), "path": (PATH_COLOUR, 2.8, "solid"),
             "ties": (TIE_COLOUR, 1.2, (0, (3, 2)))}
     for kind, segments in edges.items():
@@ -242,6 +301,12 @@ def tree_figure(
             colour, lw, style = look[kind]
             ax.add_collection(line_collection(segments, colors=colour, linewidths=lw,
                                               linestyles=style, zorder=1 + (kind == "path")))
+
+
+def _draw_nodes(ax: Any, view: _TreeView) -> None:
+    """A marker per node by how it ended (the legend counts the whole tree), and a ring
+    around each node of the incumbent's path."""
+    record, shown = view.record, view.shown
     size = 80 if len(shown) <= 120 else 36 if len(shown) <= 600 else 14
     styles = {**STYLE, "integer-split": ("D", "#2ca02c",
                                          "integer point, split further for ties")}
@@ -251,18 +316,25 @@ def tree_figure(
         if not count:
             continue
         ring = status == "integer-split"
-        ax.scatter([x[k] for k in ids], [-record.nodes[k].depth for k in ids], s=size,
+        ax.scatter([view.x[k] for k in ids], [-record.nodes[k].depth for k in ids], s=size,
                    marker=marker, c=colour, edgecolors="black" if ring else "#333333",
                    linewidths=1.8 if ring else 0.6, zorder=3, label=f"{text} ({count})")
-    if path_ids:
-        ids = [k for k in shown if k in path_ids]
-        ax.scatter([x[k] for k in ids], [-record.nodes[k].depth for k in ids], s=size * 2.4,
-                   facecolors="none", edgecolors=PATH_COLOUR, linewidths=1.8, zorder=4,
-                   label="incumbent's path (bound changes on its edges)")
+    if view.path_ids:
+        ids = [k for k in shown if k in view.path_ids]
+        ax.scatter([view.x[k] for k in ids], [-record.nodes[k].depth for k in ids],
+                   s=size * 2.4, facecolors="none", edgecolors=PATH_COLOUR, linewidths=1.8,
+                   zorder=4, label="incumbent's path (bound changes on its edges)")
+
+
+def _finish_axes(ax: Any, view: _TreeView, title_text: str) -> None:
+    """The depth axis, the limits, the legend beside the tree and the title."""
+    from matplotlib.lines import Line2D
+
     handles, texts = ax.get_legend_handles_labels()
-    if tie_search:
+    if view.tie_search:
         handles.append(Line2D([], [], color=TIE_COLOUR, lw=1.2, linestyle=(0, (3, 2))))
-        texts.append(f"tie search below such points ({len(tie_search)} shown)")
+        texts.append(f"tie search below such points ({len(view.tie_search)} shown)")
+    depth_max = view.depth_max
     ax.set_yticks([-d for d in range(depth_max + 1)])
     ax.set_yticklabels([str(d) for d in range(depth_max + 1)], fontsize=FONT["axis"])
     ax.set_ylabel("depth", fontsize=FONT["axis"])
@@ -270,46 +342,47 @@ def tree_figure(
     for side in ("top", "right", "bottom"):
         ax.spines[side].set_visible(False)
     ax.set_ylim(-depth_max - 0.75, 0.95)
+    x = view.x
     span = max(x.values()) - min(x.values())
     ax.set_xlim(min(x.values()) - 0.6 - 0.03 * span, max(x.values()) + 0.6 + 0.03 * span)
-    ax.legend(handles, [_wrap(t, legend_in - 0.5, FONT["legend"]) for t in texts],
+    ax.legend(handles, [_wrap(t, _LEGEND_IN - 0.5, FONT["legend"]) for t in texts],
               loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=FONT["legend"],
               frameon=False)
     ax.set_title(title_text, fontsize=FONT["title"], loc="left")
 
-    # Labels, most important first; each kept only where it covers no label placed before.
-    placer = _LabelPlacer(fig, ax)
+
+def _place_labels(placer: _LabelPlacer, view: _TreeView, name: Callable[[str], str],
+                  labels_cut: bool) -> int:
+    """Label the nodes, most important first, each only where it covers no label placed
+    before: the incumbent's path, its bound changes, the other nodes, the "+n" of cut
+    subtrees. Return how many labels were left out."""
+    record, shown, path_ids = view.record, view.shown, view.path_ids
     labelled = [k for k in shown if record.nodes[k].status == "branched"
                 or k == record.incumbent_node]
     if labels_cut:
         labelled = [k for k in labelled if k in path_ids] or [min(shown)]
-    labelled.sort(key=lambda k: (k not in path_ids, record.nodes[k].depth, x[k]))
+    labelled.sort(key=lambda k: (k not in path_ids, record.nodes[k].depth, view.x[k]))
     on_path = [k for k in labelled if k in path_ids]
     off_path = [k for k in labelled if k not in path_ids]
     node_offsets = [((0, 8), "center", "bottom"), ((0, -10), "center", "top"),
                     ((9, 4), "left", "bottom"), ((-9, 4), "right", "bottom")]
     for k in on_path:
         placer.place(_node_text(record.nodes[k], name, k == record.incumbent_node),
-                     (x[k], -record.nodes[k].depth), node_offsets, FONT["node"])
+                     view.xy(k), node_offsets, FONT["node"])
     for k in sorted(path_ids, key=lambda k: record.nodes[k].depth):
         n = record.nodes[k]
         if n.parent in path_ids and n.change:
-            mid = (0.5 * (x[k] + x[n.parent]), -n.depth + 0.5)
+            mid = (0.5 * (view.x[k] + view.x[n.parent]), -n.depth + 0.5)
             placer.place(_short(name(n.change)), mid,
                          [((6, 0), "left", "center"), ((-6, 0), "right", "center"),
                           ((0, 6), "center", "bottom")], FONT["edge"], colour=PATH_COLOUR)
     for k in off_path:
         placer.place(_node_text(record.nodes[k], name, k == record.incumbent_node),
-                     (x[k], -record.nodes[k].depth), node_offsets, FONT["node"])
-    for k, count in hidden_below.items():
-        placer.place(f"+{count}", (x[k], -record.nodes[k].depth),
-                     [((0, -9), "center", "top")], FONT["edge"], colour="#555555")
-    notes = _notes(record, shown, cut_depth, hidden_below, labels_cut, placer.left_out)
-    if notes:
-        text = "\n".join(_wrap(note, width - 0.3, FONT["note"]) for note in notes)
-        fig.text(0.1 / width, 0.08 / height, text, fontsize=FONT["note"], va="bottom",
-                 ha="left", color="#444444")
-    return fig
+                     view.xy(k), node_offsets, FONT["node"])
+    for k, count in view.hidden_below.items():
+        placer.place(f"+{count}", view.xy(k), [((0, -9), "center", "top")], FONT["edge"],
+                     colour="#555555")
+    return placer.left_out
 
 
 class _LabelPlacer:
