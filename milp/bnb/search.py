@@ -28,6 +28,9 @@ from .report import EventLog, Progress
 from .submip import NestedSolve, solve_in_box
 from .tree import Node, NodeQueue
 
+#: A box of column bounds, (lower, upper).
+_Box = tuple[np.ndarray, np.ndarray]
+
 #: Children inherit their parent's propagated box (see Propagator.run's ``start``) and its
 #: final bounds (:attr:`Node.base`, read instead of replaying the path from the root) while
 #: the open nodes hold fewer bounds than this (two siblings share one box of 2·n floats);
@@ -53,6 +56,29 @@ RENS_FIXING_RATE = 0.7
 RENS_ATTEMPTS = 2
 
 
+#: The search's counters, in the order ``Outcome.stats`` lists them.
+_COUNTERS = (
+    "pruned",
+    "infeasible",
+    "integer_leaves",
+    "incumbents",
+    "heuristic_incumbents",
+    "lp_failures",
+    "rejected_points",
+    "max_depth",
+    "reduced_cost_fixings",
+    "propagation_fixings",
+    "propagation_infeasible",
+    "rens_nodes",
+    "lattice_nodes",
+    "rins_nodes",
+    "root_reduced_cost_fixings",
+    "infeasible_unproven",
+    "tolerance_branches",
+    "lp_tolerance_leaves",
+)
+
+
 @dataclass
 class Outcome:
     """What the search ended with (internal sense).
@@ -70,6 +96,12 @@ class Outcome:
     lp_solves: int
     message: str = ""
     stats: dict[str, Any] = field(default_factory=dict)
+
+
+def _column_max(problem: Problem) -> np.ndarray:
+    """Each column's largest coefficient magnitude in the rows (0 for an empty matrix)."""
+    A = problem.data.A
+    return np.asarray(abs(A).max(axis=0).todense()).ravel() if A.nnz else np.zeros(problem.n)
 
 
 class Search:
@@ -118,15 +150,7 @@ class Search:
         self.heur = Heuristics(problem, relaxation, options.int_tol, options.feas_tol)
         self.propagator = Propagator(problem, options.feas_tol) if options.propagate else None
         self.node_propagation = NodePropagation()
-        # Each dive fixing is propagated: a component chosen fixes the booleans that follow
-        # from it without an LP each, and on MIPLIB gt2 the propagated dive finds the
-        # incumbent that closes the tree in 116 nodes (46,695 without; bell3a pays 8 % more).
-        self.heur.use_propagator(self.propagator)
-        if self.brancher.one_hot and self.brancher.group_priority.max(initial=0) > 0:
-            # The modeller's priority groups are decided first in a dive.
-            order = np.argsort(-self.brancher.group_priority, kind="stable")
-            self.heur.use_priority_groups([problem.groups[g].members for g in order
-                                           if self.brancher.group_priority[g] > 0])
+        self._set_up_dives()
         self.inc_x: np.ndarray | None = None
         self.inc_value = math.inf
         self.pool: list[tuple[float, np.ndarray]] = []  # (internal value, point), pool mode
@@ -143,30 +167,9 @@ class Search:
         self.nodes = 0
         self.lp_solves = 0
         self.next_id = 1
-        self.stats: dict[str, int] = {
-            "pruned": 0,
-            "infeasible": 0,
-            "integer_leaves": 0,
-            "incumbents": 0,
-            "heuristic_incumbents": 0,
-            "lp_failures": 0,
-            "rejected_points": 0,
-            "max_depth": 0,
-            "reduced_cost_fixings": 0,
-            "propagation_fixings": 0,
-            "propagation_infeasible": 0,
-            "rens_nodes": 0,
-            "lattice_nodes": 0,
-            "rins_nodes": 0,
-            "root_reduced_cost_fixings": 0,
-            "infeasible_unproven": 0,
-            "tolerance_branches": 0,
-            "lp_tolerance_leaves": 0,
-        }
+        self.stats: dict[str, int] = dict.fromkeys(_COUNTERS, 0)
         # Each column's largest coefficient magnitude in the rows (_tolerance_branching).
-        A = problem.data.A
-        self._col_max = (np.asarray(abs(A).max(axis=0).todense()).ravel() if A.nnz
-                         else np.zeros(problem.n))
+        self._col_max = _column_max(problem)
         self._last_dive = 0
         # The root's last LP (its bound, reduced costs, point and box), kept for the
         # reduced-cost fixing that every new incumbent repeats on it (_root_fixing), and
@@ -177,6 +180,19 @@ class Search:
         self._rins_runs = 0
         self._rins_at = 0
         self._rins_for = math.inf
+
+    def _set_up_dives(self) -> None:
+        """Hand the dives the propagator and the modeller's priority groups."""
+        # Each dive fixing is propagated: a component chosen fixes the booleans that follow
+        # from it without an LP each, and on MIPLIB gt2 the propagated dive finds the
+        # incumbent that closes the tree in 116 nodes (46,695 without; bell3a pays 8 % more).
+        self.heur.use_propagator(self.propagator)
+        priority = self.brancher.group_priority
+        if self.brancher.one_hot and priority.max(initial=0) > 0:
+            # The modeller's priority groups are decided first in a dive.
+            order = np.argsort(-priority, kind="stable")
+            self.heur.use_priority_groups([self.p.groups[g].members for g in order
+                                           if priority[g] > 0])
 
     # -- small helpers -------------------------------------------------------------
 
@@ -493,11 +509,9 @@ class Search:
             return self._finish("infeasible", "an integer column has no integer in its bounds")
         self.queue.push(root)
         while len(self.queue):
-            if self.o.node_limit is not None and self.nodes >= self.o.node_limit:
-                return self._finish("node_limit", f"node limit {self.o.node_limit} reached")
-            tl = self.time_left()
-            if tl is not None and tl <= 0:
-                return self._finish("time_limit", f"time limit {self.o.time_limit:g} s reached")
+            limit = self._limit_reached()
+            if limit is not None:
+                return limit
             node = self.queue.pop()
             if node.bound >= self.cutoff():
                 self._prune(node, node.bound)
@@ -508,6 +522,21 @@ class Search:
             if self.first_solution and self.inc_x is not None:
                 return self._finish("optimal", "found a feasible point")
             self._progress()
+        return self._exhausted()
+
+    def _limit_reached(self) -> Outcome | None:
+        """The outcome when the node or time limit is reached before the next node, else
+        None."""
+        if self.o.node_limit is not None and self.nodes >= self.o.node_limit:
+            return self._finish("node_limit", f"node limit {self.o.node_limit} reached")
+        tl = self.time_left()
+        if tl is not None and tl <= 0:
+            return self._finish("time_limit", f"time limit {self.o.time_limit:g} s reached")
+        return None
+
+    def _exhausted(self) -> Outcome:
+        """The outcome once the tree is empty: optimal, infeasible, or an error when nodes
+        that could not be solved leave the answer unproven."""
         if self.inc_x is None:
             if self.holes:
                 return self._finish(
@@ -539,6 +568,27 @@ class Search:
         """Solve one node and act on it; an Outcome only when the search must stop."""
         self.nodes += 1
         self.stats["max_depth"] = max(self.stats["max_depth"], node.depth)
+        bounds = self._node_bounds(node)
+        if bounds is None:
+            return None
+        lower, upper, box = bounds
+        rel = self._solve_node(node, lower, upper, box)
+        if rel.status == "time_limit":
+            self.queue.push(node)  # still open: its bound stays in the reported bound
+            self.nodes -= 1
+            return self._finish("time_limit", f"time limit {self.o.time_limit:g} s reached")
+        if rel.status == "unbounded" and node.id == 0:
+            return self._finish("relaxation_unbounded", "the root relaxation is unbounded")
+        if rel.status != "optimal":
+            self._close_unsolved(node, rel)
+            return None
+        self._act_on_lp(node, rel, lower, upper, box)
+        return None
+
+    def _node_bounds(self, node: Node) -> tuple[np.ndarray, np.ndarray, _Box | None] | None:
+        """The node's bounds, within the root's fixings (:attr:`_global`) and propagated when
+        the search propagates, and the propagated box (None: not propagated); None when
+        they prove the node empty."""
         lower, upper = node.bounds(self.p.lower, self.p.upper)
         if self._global is not None:
             np.maximum(lower, self._global[0], out=lower)
@@ -547,21 +597,35 @@ class Search:
                 self.stats["infeasible"] += 1
                 self._log("infeasible", node, None)
                 return None
-        box = None
-        if self.propagator is not None and (node.id == 0 or self.node_propagation.wanted()):
-            pr = self.propagator.run(lower, upper, node.prop_start)
-            node.prop_start = None
-            box = pr.box
-            self.node_propagation.record(pr.infeasible, int(pr.cols.size))
-            if pr.infeasible:
-                self.stats["infeasible"] += 1
-                self.stats["propagation_infeasible"] += 1
-                self._log("infeasible", node, None)
-                return None
-            if pr.cols.size:
-                self._add_changes(node, pr.cols, pr.lower[pr.cols], pr.upper[pr.cols])
-                lower, upper = pr.lower, pr.upper
-                self.stats["propagation_fixings"] += int(pr.cols.size)
+        if self.propagator is None or not (node.id == 0 or self.node_propagation.wanted()):
+            return lower, upper, None
+        return self._propagate(node, lower, upper)
+
+    def _propagate(
+        self, node: Node, lower: np.ndarray, upper: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, _Box | None] | None:
+        """The node's bounds propagated from its parent's box, the integer bounds that moved
+        added to its own changes, and the propagated box; None when the rows prove it
+        empty."""
+        pr = self.propagator.run(lower, upper, node.prop_start)
+        node.prop_start = None
+        self.node_propagation.record(pr.infeasible, int(pr.cols.size))
+        if pr.infeasible:
+            self.stats["infeasible"] += 1
+            self.stats["propagation_infeasible"] += 1
+            self._log("infeasible", node, None)
+            return None
+        if pr.cols.size:
+            self._add_changes(node, pr.cols, pr.lower[pr.cols], pr.upper[pr.cols])
+            lower, upper = pr.lower, pr.upper
+            self.stats["propagation_fixings"] += int(pr.cols.size)
+        return lower, upper, pr.box
+
+    def _solve_node(
+        self, node: Node, lower: np.ndarray, upper: np.ndarray, box: _Box | None
+    ) -> Relaxed:
+        """The node's relaxation, warm-started from its parent's basis; a root said to be
+        infeasible is solved again (the relaxation's ``recheck``)."""
         rel = self.relax.solve(lower, upper, warm=node.warm, time_limit=self.time_left(),
                                box=box)
         self.lp_solves += rel.lp_solves
@@ -570,10 +634,11 @@ class Search:
             self.lp_solves += rel.lp_solves
         if self.tree is not None:
             self.tree.lp(node, rel)
-        if rel.status == "time_limit":
-            self.queue.push(node)  # still open: its bound stays in the reported bound
-            self.nodes -= 1
-            return self._finish("time_limit", f"time limit {self.o.time_limit:g} s reached")
+        return rel
+
+    def _close_unsolved(self, node: Node, rel: Relaxed) -> None:
+        """Close a node whose relaxation is infeasible or failed (any status but optimal and
+        the time limit; an unbounded one below a bounded root is a failure too)."""
         if rel.status == "infeasible":
             self.stats["infeasible"] += 1
             if not rel.proven:
@@ -582,43 +647,32 @@ class Search:
                 self.holes += 1
                 self.closed_bound = min(self.closed_bound, node.bound)
             self._log("infeasible", node, None)
-            return None
-        if rel.status == "unbounded":
-            if node.id == 0:
-                return self._finish("relaxation_unbounded", "the root relaxation is unbounded")
-            rel = Relaxed("error", message="a node relaxation is unbounded but the root's is not")
-        if rel.status != "optimal":
-            self.stats["lp_failures"] += 1
-            self.holes += 1
-            self.closed_bound = min(self.closed_bound, node.bound)
-            self._log("pruned", node, node.bound, variable="lp-failure")
-            return None
+            return
+        self.stats["lp_failures"] += 1
+        self.holes += 1
+        self.closed_bound = min(self.closed_bound, node.bound)
+        self._log("pruned", node, node.bound, variable="lp-failure")
+
+    def _act_on_lp(
+        self, node: Node, rel: Relaxed, lower: np.ndarray, upper: np.ndarray, box: _Box | None
+    ) -> None:
+        """Act on a node's optimal relaxation: prune it on its bound, close it when its point
+        is integral (:meth:`_integral_leaf`), else look for points, fix columns on reduced
+        costs and branch."""
         self.brancher.record(node.pc, rel.value)
         bound = max(node.bound, self.p.round_bound(rel.bound))
         if bound >= self.cutoff():
             self._prune(node, bound)
-            return None
+            return
         fractional = self.brancher.fractional(rel.x)
         if fractional[0].size == 0:
-            point = self._integral_point(rel.x)
-            decision = self._tolerance_branching(rel, bound, point.x, upper - lower)
-            if decision is not None:  # integral only within the tolerance, and it matters
-                self.offer(point.x, node, "rounding")
-                self._branch(node, decision, bound, rel, box, (lower, upper))
-                return None
-            self._close_integral(node, rel, bound, point)
-            if self.o.pool_rel_tol is not None and bound < self.cutoff():
-                # A pool wants the other integer points of this node too: split an undecided
-                # one-hot group (alternatives of other integer columns are not enumerated).
-                decision = self.brancher.unfixed_group_decision(rel.x, upper)
-                if decision is not None:
-                    self._branch(node, decision, bound, rel, box, (lower, upper))
-            return None
+            self._integral_leaf(node, rel, bound, lower, upper, box)
+            return
         if self.o.heuristics:
             bound = max(bound, self._run_heuristics(node, rel, lower, upper))
             if bound >= self.cutoff():
                 self._prune(node, bound)
-                return None
+                return
         if node.id == 0 and rel.reduced_costs is not None:
             self._root_lp = (rel.bound, rel.reduced_costs, rel.x, lower.copy(), upper.copy())
         if self.o.reduced_cost_fixing and rel.reduced_costs is not None and self.inc_x is not None:
@@ -627,7 +681,26 @@ class Search:
             rel.x, lower, upper, rel.value, self._prober(lower, upper, rel), fractional
         )
         self._branch(node, decision, bound, rel, box, (lower, upper))
-        return None
+
+    def _integral_leaf(
+        self, node: Node, rel: Relaxed, bound: float, lower: np.ndarray, upper: np.ndarray,
+        box: _Box | None,
+    ) -> None:
+        """A node whose LP point is integral within ``int_tol``: branched on once more when
+        that tolerance matters (:meth:`_tolerance_branching`), else closed on its point."""
+        point = self._integral_point(rel.x)
+        decision = self._tolerance_branching(rel, bound, point.x, upper - lower)
+        if decision is not None:  # integral only within the tolerance, and it matters
+            self.offer(point.x, node, "rounding")
+            self._branch(node, decision, bound, rel, box, (lower, upper))
+            return
+        self._close_integral(node, rel, bound, point)
+        if self.o.pool_rel_tol is not None and bound < self.cutoff():
+            # A pool wants the other integer points of this node too: split an undecided
+            # one-hot group (alternatives of other integer columns are not enumerated).
+            decision = self.brancher.unfixed_group_decision(rel.x, upper)
+            if decision is not None:
+                self._branch(node, decision, bound, rel, box, (lower, upper))
 
     def _threshold(self) -> float:
         """Points of value below this are the ones still wanted (reduced-cost fixing's T):
