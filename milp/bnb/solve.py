@@ -12,14 +12,14 @@ import numpy as np
 from ..model import Model
 from ..relax import LPRelaxation, QPRelaxation, make_lp_backend
 from ..result import SolveResult, relative_gap
-from .cuts import SecantCuts, add_root_cuts
+from .cuts import RootCuts, SecantCuts, add_root_cuts
 from .options import BnbOptions, option_names
 from .presolve import Presolved, presolve
 from .problem import ImpliedBounds, Problem, build_problem
 from .record import TreeRecorder, presolve_infeasible_record
 from .report import EventLog, Progress
 from .search import Outcome, Search
-from .structure import detect
+from .structure import Detected, detect
 
 
 def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> SolveResult:
@@ -70,26 +70,59 @@ def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> 
     """
     opts = _options(options, overrides)
     start = time.perf_counter()
-    original = problem = build_problem(model, opts.int_tol)
-    has_hints = problem.priority is not None or bool(problem.structures)
-    if not opts.hints and has_hints:
-        problem = dataclasses.replace(problem, priority=None, structures=[])
-        has_hints = False
-    detected = None
-    if opts.detect_structure or (opts.detect_structure is None and not has_hints):
-        problem, detected = detect(problem, opts.feas_tol)
+    original = build_problem(model, opts.int_tol)
+    problem, detected = _with_hints(original, opts)
     reduction = presolve(problem, opts.feas_tol) if opts.presolve else None
     if reduction is not None and reduction.infeasible:
         return _proven_infeasible(model, problem, reduction, opts, start)
     if reduction is not None:
         problem = _with_implications_remapped(reduction.problem, problem.implied,
                                               reduction.columns, problem.n)
-    cuts = None
-    if opts.cuts and not problem.is_quadratic:
-        deadline = None if opts.time_limit is None else start + opts.time_limit
-        cuts = add_root_cuts(problem, opts.backend, deadline, opts.int_tol, opts.gomory_cuts,
-                             opts.mir_cuts)
+    cuts = _root_cuts(problem, opts, start)
+    if cuts is not None:
         problem = cuts.problem
+    tree = TreeRecorder(problem, opts.int_tol) if opts.record_tree else None
+    out = _search(problem, opts, start, cuts, tree)
+    _add_root_stats(out, problem, cuts, detected)
+    if reduction is not None:
+        _expand(out, reduction, original)
+    result = _result(problem, out, time.perf_counter() - start)
+    if tree is not None:
+        result.tree = tree.record
+    if opts.check and result.x is not None:
+        model.check(result.x, tol=opts.feas_tol, int_tol=opts.int_tol)
+    return result
+
+
+def _with_hints(problem: Problem, opts: BnbOptions) -> tuple[Problem, Detected | None]:
+    """The problem with the modeller's hints (priorities, structures) kept or dropped as
+    ``opts.hints`` says, and the structure found by :func:`.structure.detect` when it runs
+    (by default, only on a model without hints)."""
+    has_hints = problem.priority is not None or bool(problem.structures)
+    if not opts.hints and has_hints:
+        problem = dataclasses.replace(problem, priority=None, structures=[])
+        has_hints = False
+    if opts.detect_structure or (opts.detect_structure is None and not has_hints):
+        return detect(problem, opts.feas_tol)
+    return problem, None
+
+
+def _root_cuts(problem: Problem, opts: BnbOptions, start: float) -> RootCuts | None:
+    """The root's cut loop (:func:`.cuts.add_root_cuts`) when cuts are on and the objective
+    is linear, within the time limit; None otherwise."""
+    if not opts.cuts or problem.is_quadratic:
+        return None
+    deadline = None if opts.time_limit is None else start + opts.time_limit
+    return add_root_cuts(problem, opts.backend, deadline, opts.int_tol, opts.gomory_cuts,
+                         opts.mir_cuts)
+
+
+def _search(
+    problem: Problem, opts: BnbOptions, start: float, cuts: RootCuts | None,
+    tree: TreeRecorder | None,
+) -> Outcome:
+    """The tree search with the reporters ``opts`` asks for; an unbounded root relaxation
+    settled (:func:`_unbounded_or_infeasible`)."""
     relaxation = _relaxation(problem, opts, cuts.backend if cuts is not None else None)
     events = EventLog(opts.log) if opts.log is not None else None
     progress = (
@@ -97,7 +130,6 @@ def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> 
         if opts.progress_interval is not None
         else None
     )
-    tree = TreeRecorder(problem, opts.int_tol) if opts.record_tree else None
     try:
         out = Search(problem, relaxation, opts, events=events, progress=progress, start=start,
                      tree=tree, nested_solve=solve).run()
@@ -106,6 +138,13 @@ def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> 
     finally:
         if events is not None:
             events.close()
+    return out
+
+
+def _add_root_stats(
+    out: Outcome, problem: Problem, cuts: RootCuts | None, detected: Detected | None
+) -> None:
+    """Add the root cut loop's work and the structure detection's findings to ``out``."""
     if cuts is not None:
         out.lp_solves += cuts.lp_solves
         out.stats.update(
@@ -125,17 +164,15 @@ def solve(model: Model, options: BnbOptions | None = None, **overrides: Any) -> 
             structure_implications=detected.implications,
             structure_priority_groups=detected.priority_groups,
         )
-    if reduction is not None:
-        out.x = reduction.expand(out.x)
-        if "pool" in out.stats:
-            out.stats["pool"] = [reduction.expand(x) for x in out.stats["pool"]]
-        out.stats.update(reduction.stats(original))
-    result = _result(problem, out, time.perf_counter() - start)
-    if tree is not None:
-        result.tree = tree.record
-    if opts.check and result.x is not None:
-        model.check(result.x, tol=opts.feas_tol, int_tol=opts.int_tol)
-    return result
+
+
+def _expand(out: Outcome, reduction: Presolved, original: Problem) -> None:
+    """Bring ``out``'s point and pool back to the original columns and add what the
+    presolve removed to its stats."""
+    out.x = reduction.expand(out.x)
+    if "pool" in out.stats:
+        out.stats["pool"] = [reduction.expand(x) for x in out.stats["pool"]]
+    out.stats.update(reduction.stats(original))
 
 
 def _proven_infeasible(
