@@ -33,6 +33,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 
 from .problem import Problem
 
@@ -116,15 +117,50 @@ class NodePropagation:
                        or self.fixings >= KEPT_FIXINGS_PER_NODE * self.nodes)
 
 
+def _propagated_rows(problem: Problem) -> sp.csr_matrix:
+    """The rows propagation reads (:attr:`Problem.propagated_rows`), duplicates summed."""
+    A = problem.data.A.tocsr()
+    rows = problem.propagated_rows
+    if rows is not None and rows < A.shape[0]:
+        A = A[:rows]
+    A.sum_duplicates()
+    return A
+
+
+def _regions(problem: Problem) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Every region's x, boolean, and interval ends: the piecewise-linear structures' (a
+    boolean the presolve removed, −1, left out with its interval), then the implications."""
+    region_x, region_delta, region_lo, region_hi = [], [], [], []
+    for st in problem.structures:
+        if st.get("kind") != "piecewise-linear" or int(st["x"]) < 0:
+            continue
+        deltas = np.asarray(st["deltas"], dtype=np.int64)
+        bx = np.asarray(st["breakpoints_x"], dtype=float)
+        present = deltas >= 0
+        region_x.append(np.full(int(present.sum()), int(st["x"]), dtype=np.int64))
+        region_delta.append(deltas[present])
+        region_lo.append(bx[:-1][present])
+        region_hi.append(bx[1:][present])
+    implied = problem.implied
+    if implied is not None and implied.size:
+        if implied.n != problem.n:
+            raise ValueError(f"Problem.implied is over {implied.n} columns, the problem "
+                             f"has {problem.n}: remap it (ImpliedBounds.remapped)")
+        region_x.append(implied.column)
+        region_delta.append(implied.delta)
+        region_lo.append(implied.lower)
+        region_hi.append(implied.upper)
+    if not region_x or not sum(part.size for part in region_x):
+        return np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0), np.zeros(0)
+    return (np.concatenate(region_x), np.concatenate(region_delta), np.concatenate(region_lo),
+            np.concatenate(region_hi))
+
+
 class Propagator:
     """Activity-based bound tightening over one problem's rows."""
 
     def __init__(self, problem: Problem, feas_tol: float):
-        A = problem.data.A.tocsr()
-        rows = problem.propagated_rows
-        if rows is not None and rows < A.shape[0]:
-            A = A[:rows]
-        A.sum_duplicates()
+        A = _propagated_rows(problem)
         self.m = A.shape[0]
         self.row = np.repeat(np.arange(self.m), np.diff(A.indptr))
         self.col = A.indices.astype(np.int64)
@@ -136,68 +172,52 @@ class Propagator:
         self.tol = feas_tol
         # x_j ≡ r_j (mod m_j) of the presolve's integer equalities (milp.bnb.lattice).
         self.congruences = problem.congruences
-        # The rows' scale for the infeasibility test.
-        finite_ru = np.where(np.isfinite(self.ru), self.ru, 0.0)
-        finite_rl = np.where(np.isfinite(self.rl), self.rl, 0.0)
-        self.scale_u = feas_tol * np.maximum(1.0, np.abs(finite_ru))
-        self.scale_l = feas_tol * np.maximum(1.0, np.abs(finite_rl))
         self.pos = self.a > 0
         self.enabled = self.a.size > 0
-        # Per nonzero: how far rounding can move a bound derived from its row (see
-        # ROUNDING_UNITS), and per row the same for its activity (the infeasibility test).
+        self._set_tolerances(problem, np.diff(A.indptr), feas_tol)
+        self._group_by_column()
+        # Where each row's nonzeros are (CSR order), for the incremental update of the
+        # activities after a round.
+        self.row_ptr = A.indptr.astype(np.int64)
+        self.n = problem.n
+        self._set_regions(problem)
+
+    def _set_tolerances(self, problem: Problem, lengths: np.ndarray, feas_tol: float) -> None:
+        """The rows' scales for the infeasibility test (``scale_u``, ``scale_l``) and the
+        rounding each nonzero's bounds may carry (``bound_rounding``, see
+        :data:`ROUNDING_UNITS`): per row the same for its activity."""
+        finite_ru = np.where(np.isfinite(self.ru), self.ru, 0.0)
+        finite_rl = np.where(np.isfinite(self.rl), self.rl, 0.0)
         extent = np.maximum(np.abs(problem.lower), np.abs(problem.upper))[self.col]
         with np.errstate(invalid="ignore"):
             terms = np.abs(self.a) * extent
         magnitude = np.bincount(self.row, np.where(np.isfinite(terms), terms, 0.0),
                                 minlength=self.m).astype(float)
         magnitude += np.maximum(np.abs(finite_ru), np.abs(finite_rl))
-        lengths = np.diff(A.indptr).astype(float)
-        row_rounding = ROUNDING_UNITS * (lengths + 3) * magnitude * 2.0**-53
-        self.scale_u = self.scale_u + row_rounding
-        self.scale_l = self.scale_l + row_rounding
+        row_rounding = ROUNDING_UNITS * (lengths.astype(float) + 3) * magnitude * 2.0**-53
+        self.scale_u = feas_tol * np.maximum(1.0, np.abs(finite_ru)) + row_rounding
+        self.scale_l = feas_tol * np.maximum(1.0, np.abs(finite_rl)) + row_rounding
         with np.errstate(divide="ignore"):
             self.bound_rounding = row_rounding[self.row] / np.abs(self.a)
-        # The nonzeros grouped by column, for a per-column min/max by reduceat (ufunc.at is
-        # several times slower).
+
+    def _group_by_column(self) -> None:
+        """The nonzeros grouped by column, for a per-column min/max by reduceat (ufunc.at is
+        several times slower)."""
         self.by_col = np.argsort(self.col, kind="stable")
         sorted_cols = self.col[self.by_col]
         self.col_starts = np.flatnonzero(np.r_[True, sorted_cols[1:] != sorted_cols[:-1]])
         self.col_present = sorted_cols[self.col_starts] if sorted_cols.size else sorted_cols
-        # Where each row's nonzeros are (CSR order), for the incremental update of the
-        # activities after a round.
-        self.row_ptr = A.indptr.astype(np.int64)
-        self.n = problem.n
-        # The regions (x, boolean, interval) of the piecewise-linear structures; a boolean
-        # the presolve removed (−1) is left out with its interval.
-        region_x, region_delta, region_lo, region_hi = [], [], [], []
-        for st in problem.structures:
-            if st.get("kind") != "piecewise-linear" or int(st["x"]) < 0:
-                continue
-            deltas = np.asarray(st["deltas"], dtype=np.int64)
-            bx = np.asarray(st["breakpoints_x"], dtype=float)
-            present = deltas >= 0
-            region_x.append(np.full(int(present.sum()), int(st["x"]), dtype=np.int64))
-            region_delta.append(deltas[present])
-            region_lo.append(bx[:-1][present])
-            region_hi.append(bx[1:][present])
-        implied = problem.implied
-        if implied is not None and implied.size:
-            if implied.n != problem.n:
-                raise ValueError(f"Problem.implied is over {implied.n} columns, the problem "
-                                 f"has {problem.n}: remap it (ImpliedBounds.remapped)")
-            region_x.append(implied.column)
-            region_delta.append(implied.delta)
-            region_lo.append(implied.lower)
-            region_hi.append(implied.upper)
-        # A region (δ = 1 puts x in [lo, hi]) is checked when x's bounds move: the entries
-        # sorted by x, with each column's range, so a round reads only the moved columns'.
-        region_x = np.concatenate(region_x) if region_x else np.zeros(0, np.int64)
+
+    def _set_regions(self, problem: Problem) -> None:
+        """The regions (δ = 1 puts x in [lo, hi]) of the piecewise-linear structures and the
+        implications, checked when x's bounds move: the entries sorted by x, with each
+        column's range, so a round reads only the moved columns'."""
+        region_x, region_delta, region_lo, region_hi = _regions(problem)
         order = np.argsort(region_x, kind="stable")
         self.region_x = region_x[order]
-        self.region_delta = (np.concatenate(region_delta)[order] if region_x.size
-                             else np.zeros(0, np.int64))
-        self.region_lo = np.concatenate(region_lo)[order] if region_x.size else np.zeros(0)
-        self.region_hi = np.concatenate(region_hi)[order] if region_x.size else np.zeros(0)
+        self.region_delta = region_delta[order]
+        self.region_lo = region_lo[order]
+        self.region_hi = region_hi[order]
         self.region_ptr = np.searchsorted(self.region_x, np.arange(self.n + 1))
         self.region_cols = np.zeros(self.n, dtype=bool)
         self.region_cols[self.region_x] = True
