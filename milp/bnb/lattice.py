@@ -42,6 +42,7 @@ propagation of every node (:class:`milp.bnb.propagate.Propagator`).
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -108,65 +109,126 @@ def integer_rows(
     lower, upper = d.row_lower.copy(), d.row_upper.copy()
     is_int = np.zeros(problem.n, dtype=bool)
     is_int[problem.int_idx] = True
-    lengths = np.diff(A.indptr)[:m]
-    row_of = np.repeat(np.arange(m), lengths)
-    continuous = np.bincount(row_of, ~is_int[A.indices[: A.indptr[m]]], m) > 0
-    finite = np.isfinite(lower[:m]) | np.isfinite(upper[:m])
-    candidates = np.flatnonzero(~continuous & (lengths > 0) & finite)
-    candidates = candidates[~_quiet(A, m, lengths, row_of, lower, upper, feas_tol)[candidates]]
     tightened = 0
     found: dict[int, tuple[int, int]] = {}  # column -> (modulus, residue)
     on_lattice: dict[int, Fraction] = {}  # equalities: the lattice point their side is
     col_extent = np.maximum(np.abs(problem.lower), np.abs(problem.upper))
-    for i in candidates.tolist():
-        s, e = A.indptr[i], A.indptr[i + 1]
-        scale = integer_scale(A.data[s:e])
-        if scale is None:
-            continue
-        coefs = [int(v) for v in np.rint(A.data[s:e] * scale)]
-        g = math.gcd(*coefs)
+    for i in _candidate_rows(A, m, lower, upper, is_int, feas_tol).tolist():
         lo, hi = lower[i], upper[i]
-        allow = row_allowance(A.data[s:e], col_extent[A.indices[s:e]], lo, hi, feas_tol)
-        sides = lattice_sides(lo, hi, g, scale, allow)
-        if sides is None:
+        row = _row_lattice(A, i, lo, hi, col_extent, feas_tol)
+        if row is None:
             continue
-        k_lo, k_hi, new_lo, new_hi = sides
-        tightened += int(new_hi < hi) + int(new_lo > lo)
-        lower[i], upper[i] = new_lo, new_hi
-        if k_lo is not None and k_hi is not None and k_lo > k_hi:
-            names = problem.model.matrix().row_names if row_names is None else row_names
-            step = f"{g}" if scale == 1 else f"{g}/{scale}"
-            where = (f"its right-hand side {lo:.17g} is not one" if lo == hi
-                     else f"none lies in [{lo:.17g}, {hi:.17g}]")
-            reason = (f"row {names[i]}: its columns are integer and its coefficients "
-                      f"multiples of {step}, so at an integer point its activity is a "
-                      f"multiple of {step}; {where} (within {allow:.3g}: the feasibility "
-                      "tolerance and the rounding of a float sum of its terms)")
+        tightened += int(row.new_hi < hi) + int(row.new_lo > lo)
+        lower[i], upper[i] = row.new_lo, row.new_hi
+        if row.empty:
+            reason = _no_lattice_point(_names(problem, row_names)[i], row, lo, hi)
             return Lattice(lower, upper, tightened, no_congruences(), reason)
-        if k_lo is not None and k_lo == k_hi and len(coefs) >= 2:
-            rhs = k_lo * g  # the scaled side, an exact integer
-            on_lattice[i] = Fraction(rhs, scale)
-            cols = A.indices[s:e].tolist()
-            for col, (mod, res) in _row_congruences(coefs, rhs).items():
-                j = cols[col]
-                if j in found:
-                    merged = _crt(found[j], (mod, res))
-                    if merged is None:
-                        names = problem.model.matrix().row_names if row_names is None \
-                            else row_names
-                        return Lattice(lower, upper, tightened, no_congruences(), (
-                            f"column {problem.names[j]}: the equalities it is in need it "
-                            f"≡ {found[j][1]} (mod {found[j][0]}) and, by row {names[i]}, "
-                            f"≡ {res} (mod {mod}); no integer is both"))
-                    found[j] = merged
-                else:
-                    found[j] = (mod, res)
-    names = problem.model.matrix().row_names if row_names is None else row_names
+        if row.congruent:
+            rhs = row.k_lo * row.g  # the scaled side, an exact integer
+            on_lattice[i] = Fraction(rhs, row.scale)
+            cols = A.indices[A.indptr[i]:A.indptr[i + 1]].tolist()
+            conflict = _merge_row_congruences(found, row.coefs, rhs, cols)
+            if conflict is not None:
+                j, mod, res = conflict
+                return Lattice(lower, upper, tightened, no_congruences(), (
+                    f"column {problem.names[j]}: the equalities it is in need it "
+                    f"≡ {found[j][1]} (mod {found[j][0]}) and, by row "
+                    f"{_names(problem, row_names)[i]}, ≡ {res} (mod {mod}); no integer is both"))
+    names = _names(problem, row_names)
     reason = _equality_systems(problem, A, m, lower, upper, is_int, feas_tol, names, found,
                                on_lattice)
     if reason:
         return Lattice(lower, upper, tightened, no_congruences(), reason)
     return Lattice(lower, upper, tightened, _as_congruences(found))
+
+
+def _names(problem: Problem, row_names: list[str] | None) -> list[str]:
+    """The rows' names in a message: ``row_names``, else the model's."""
+    return problem.model.matrix().row_names if row_names is None else row_names
+
+
+def _candidate_rows(
+    A: sp.csr_matrix, m: int, lower: np.ndarray, upper: np.ndarray, is_int: np.ndarray,
+    feas_tol: float,
+) -> np.ndarray:
+    """The model rows step 1 reads: nonempty, over integer columns alone, with a finite
+    side, and not already on their lattice (:func:`_quiet`)."""
+    lengths = np.diff(A.indptr)[:m]
+    row_of = np.repeat(np.arange(m), lengths)
+    continuous = np.bincount(row_of, ~is_int[A.indices[: A.indptr[m]]], m) > 0
+    finite = np.isfinite(lower[:m]) | np.isfinite(upper[:m])
+    candidates = np.flatnonzero(~continuous & (lengths > 0) & finite)
+    return candidates[~_quiet(A, m, lengths, row_of, lower, upper, feas_tol)[candidates]]
+
+
+@dataclass
+class _RowLattice:
+    """A row of integer columns on its activity's lattice (1. in the module docstring): its
+    coefficients scaled to integers, their gcd, the scale, the allowance of
+    :func:`row_allowance` and what :func:`lattice_sides` made of its sides."""
+
+    coefs: list[int]
+    g: int
+    scale: int
+    allow: float
+    k_lo: int | None
+    k_hi: int | None
+    new_lo: float
+    new_hi: float
+
+    @property
+    def empty(self) -> bool:
+        """No lattice point lies within the sides: no integer point meets the row."""
+        return self.k_lo is not None and self.k_hi is not None and self.k_lo > self.k_hi
+
+    @property
+    def congruent(self) -> bool:
+        """An equality of two or more columns on one lattice point: it gives congruences."""
+        return self.k_lo is not None and self.k_lo == self.k_hi and len(self.coefs) >= 2
+
+
+def _row_lattice(
+    A: sp.csr_matrix, i: int, lo: float, hi: float, col_extent: np.ndarray, feas_tol: float
+) -> _RowLattice | None:
+    """Row i on its lattice, or None when its coefficients or sides are not exact enough
+    (:func:`integer_scale`, :func:`lattice_sides`)."""
+    s, e = A.indptr[i], A.indptr[i + 1]
+    scale = integer_scale(A.data[s:e])
+    if scale is None:
+        return None
+    coefs = [int(v) for v in np.rint(A.data[s:e] * scale)]
+    g = math.gcd(*coefs)
+    allow = row_allowance(A.data[s:e], col_extent[A.indices[s:e]], lo, hi, feas_tol)
+    sides = lattice_sides(lo, hi, g, scale, allow)
+    if sides is None:
+        return None
+    return _RowLattice(coefs, g, scale, allow, *sides)
+
+
+def _no_lattice_point(name: str, row: _RowLattice, lo: float, hi: float) -> str:
+    """Why no integer point meets a row whose sides hold no lattice point."""
+    step = f"{row.g}" if row.scale == 1 else f"{row.g}/{row.scale}"
+    where = (f"its right-hand side {lo:.17g} is not one" if lo == hi
+             else f"none lies in [{lo:.17g}, {hi:.17g}]")
+    return (f"row {name}: its columns are integer and its coefficients "
+            f"multiples of {step}, so at an integer point its activity is a "
+            f"multiple of {step}; {where} (within {row.allow:.3g}: the feasibility "
+            "tolerance and the rounding of a float sum of its terms)")
+
+
+def _merge_row_congruences(
+    found: dict[int, tuple[int, int]], coefs: list[int], rhs: int, cols: list[int]
+) -> tuple[int, int, int] | None:
+    """Merge the congruences of the integer equality ``Σ coefs·x[cols] = rhs`` into ``found``
+    (column → (modulus, residue), by the Chinese remainder theorem); the first column and
+    congruence ``(j, modulus, residue)`` that no integer of ``found[j]`` meets, else None."""
+    for k, (mod, res) in _row_congruences(coefs, rhs).items():
+        j = cols[k]
+        merged = _crt(found[j], (mod, res)) if j in found else (mod, res)
+        if merged is None:
+            return j, mod, res
+        found[j] = merged
+    return None
 
 
 #: The rounding a float evaluation of a row may carry, per term: this many units of
@@ -347,6 +409,11 @@ def _exact(v: float) -> Fraction | None:
     return f if float(f) == v else None
 
 
+#: A row over integer columns derived from equalities: (the rows combined, its columns,
+#: its side, its integer coefficients).
+_IntegerRow = tuple[list[int], list[int], int, list[int]]
+
+
 def _equality_systems(
     problem: Problem,
     A: sp.csr_matrix,
@@ -366,16 +433,45 @@ def _equality_systems(
     lattice points; a float side such as 0.30000000000000004 is not a small fraction)."""
     on_lattice = on_lattice or {}
     col_extent = np.maximum(np.abs(problem.lower), np.abs(problem.upper))
+    cache: dict[float, Fraction | None] = {}
+    for component in _equality_sets(A, m, lower, upper, is_int):
+        rows, rhs, slack = _exact_rows(A, component, lower, upper, on_lattice, col_extent,
+                                       feas_tol, cache)
+        if len(rows) < 2:
+            continue
+        derived = _eliminate_continuous(list(rows), rows, rhs, is_int)
+        if derived is None:
+            continue
+        system, reason = _integer_combinations(derived, slack, names)
+        if reason:
+            return reason
+        for combo, cols, b, ints in system:
+            if len(combo) > 1:  # a derived row: its congruences, as step 2 reads a row
+                conflict = _merge_row_congruences(found, ints, b, cols)
+                if conflict is not None:
+                    return (f"column {problem.names[conflict[0]]}: the equalities it is in "
+                            f"need it in two residue classes that no integer shares")
+        if len(system) >= 2 and not _has_integer_solution(system):
+            what = ", ".join(sorted({names[i] for combo, *_ in system for i in combo}))
+            return (f"rows {what}: these equalities have no integer solution together "
+                    "(Hermite elimination of their integer lattice; bounds aside), though "
+                    "each may have one alone")
+    return ""
+
+
+def _equality_sets(
+    A: sp.csr_matrix, m: int, lower: np.ndarray, upper: np.ndarray, is_int: np.ndarray
+) -> Iterator[list[int]]:
+    """The connected sets of equalities (through shared columns, by the sparsity pattern
+    alone) of a size Hermite elimination can afford (:data:`SYSTEM_MAX_ROWS`,
+    :data:`SYSTEM_MAX_COLUMNS`), each without its free rows (:func:`_without_free_rows`)."""
     eq = np.flatnonzero((lower[:m] == upper[:m]) & np.isfinite(lower[:m])
                         & (np.diff(A.indptr)[:m] > 0))
     if eq.size < 2:
-        return ""
-    # The connected sets of equalities (through shared columns), by the sparsity pattern
-    # alone; only those of a size Hermite elimination can afford are read as fractions.
+        return
     E = A[eq]
     pattern = sp.csr_matrix((np.ones(E.nnz), E.indices, E.indptr), shape=E.shape)
     _, label = connected_components(pattern @ pattern.T, directed=False)
-    cache: dict[float, Fraction | None] = {}
     for members in np.split(np.argsort(label, kind="stable"),
                             np.flatnonzero(np.diff(np.sort(label))) + 1):
         if not 2 <= members.size <= SYSTEM_MAX_ROWS:
@@ -383,66 +479,75 @@ def _equality_systems(
         component = _without_free_rows(A, eq[members].tolist(), is_int)
         if len(component) < 2 or np.unique(A[component].indices).size > SYSTEM_MAX_COLUMNS:
             continue
-        # Each equality as {column: coefficient} over exact fractions; rows that are not
-        # exact are left out (fewer rows prove less, never wrongly).
-        rows: dict[int, dict[int, Fraction]] = {}
-        rhs: dict[int, Fraction] = {}
-        slack = 0.0  # the largest allowance of the rows read (row_allowance)
-        for i in component:
-            s, e = A.indptr[i], A.indptr[i + 1]
-            coefs = {}
-            for j, v in zip(A.indices[s:e].tolist(), A.data[s:e].tolist(), strict=True):
-                f = cache[v] if v in cache else cache.setdefault(v, _exact(v))
-                if f is None:
-                    break
-                coefs[j] = f
-            else:
-                b = on_lattice.get(i)
-                if b is None:
-                    b = _exact(float(lower[i]))
-                if b is not None and abs(float(lower[i])) < EXACT_INTEGER_LIMIT:
-                    rows[i], rhs[i] = coefs, b
-                    slack = max(slack, row_allowance(
-                        A.data[s:e], col_extent[A.indices[s:e]], lower[i], upper[i],
-                        feas_tol))
-        component = list(rows)
-        if len(component) < 2:
+        yield component
+
+
+def _exact_rows(
+    A: sp.csr_matrix, component: list[int], lower: np.ndarray, upper: np.ndarray,
+    on_lattice: dict[int, Fraction], col_extent: np.ndarray, feas_tol: float,
+    cache: dict[float, Fraction | None],
+) -> tuple[dict[int, dict[int, Fraction]], dict[int, Fraction], float]:
+    """Each equality of the set as {column: coefficient} over exact fractions, its side, and
+    the largest allowance of the rows read (:func:`row_allowance`). Rows that are not exact
+    are left out (fewer rows prove less, never wrongly)."""
+    rows: dict[int, dict[int, Fraction]] = {}
+    rhs: dict[int, Fraction] = {}
+    slack = 0.0
+    for i in component:
+        s, e = A.indptr[i], A.indptr[i + 1]
+        coefs = _exact_coefficients(A.indices[s:e], A.data[s:e], cache)
+        if coefs is None:
             continue
-        derived = _eliminate_continuous(component, rows, rhs, is_int)
-        if derived is None:
-            continue
-        integer_rows_: list[tuple[list[int], list[int], int, list[int]]] = []
-        for combo, coefs, b, weight in derived:
-            cols = sorted(coefs)
-            scale = math.lcm(*(coefs[j].denominator for j in cols), b.denominator)
-            ints = [int(coefs[j] * scale) for j in cols]
-            g = math.gcd(*ints)
-            value = b * scale
-            allowance = weight * scale * Fraction(slack)
-            nearest = round(value / g) * g
-            if abs(value - nearest) > allowance:
-                what = ", ".join(names[i] for i in combo)
-                return (f"rows {what}: a combination of these equalities that leaves out "
-                        f"their continuous columns reads Σ a·x = {float(value):.17g} over "
-                        f"integer columns with integer coefficients of gcd {g}, which no "
-                        f"integer point meets (within {slack:.3g} on each row)")
-            if 2 * allowance < g:
-                integer_rows_.append((combo, cols, nearest, ints))
-        for combo, cols, b, ints in integer_rows_:
-            if len(combo) > 1:  # a derived row: its congruences, as step 2 reads a row
-                for k, (mod, res) in _row_congruences(ints, b).items():
-                    j = cols[k]
-                    merged = _crt(found[j], (mod, res)) if j in found else (mod, res)
-                    if merged is None:
-                        return (f"column {problem.names[j]}: the equalities it is in need "
-                                f"it in two residue classes that no integer shares")
-                    found[j] = merged
-        if len(integer_rows_) >= 2 and not _has_integer_solution(integer_rows_):
-            what = ", ".join(sorted({names[i] for combo, *_ in integer_rows_ for i in combo}))
-            return (f"rows {what}: these equalities have no integer solution together "
-                    "(Hermite elimination of their integer lattice; bounds aside), though "
-                    "each may have one alone")
-    return ""
+        b = on_lattice.get(i)
+        if b is None:
+            b = _exact(float(lower[i]))
+        if b is not None and abs(float(lower[i])) < EXACT_INTEGER_LIMIT:
+            rows[i], rhs[i] = coefs, b
+            slack = max(slack, row_allowance(
+                A.data[s:e], col_extent[A.indices[s:e]], lower[i], upper[i], feas_tol))
+    return rows, rhs, slack
+
+
+def _exact_coefficients(
+    cols: np.ndarray, values: np.ndarray, cache: dict[float, Fraction | None]
+) -> dict[int, Fraction] | None:
+    """A row's coefficients as exact fractions (:func:`_exact`), or None if one is not."""
+    coefs = {}
+    for j, v in zip(cols.tolist(), values.tolist(), strict=True):
+        f = cache[v] if v in cache else cache.setdefault(v, _exact(v))
+        if f is None:
+            return None
+        coefs[j] = f
+    return coefs
+
+
+def _integer_combinations(
+    derived: list[tuple[list[int], dict[int, Fraction], Fraction, Fraction]], slack: float,
+    names: list[str],
+) -> tuple[list[_IntegerRow], str]:
+    """The derived rows scaled to integers, each side at its lattice point, and why no
+    integer point exists ("" unless a row's side lies off its lattice by more than its
+    allowance). A row whose allowance spans half its gcd or more is left out: it proves
+    nothing."""
+    system: list[_IntegerRow] = []
+    for combo, coefs, b, weight in derived:
+        cols = sorted(coefs)
+        scale = math.lcm(*(coefs[j].denominator for j in cols), b.denominator)
+        ints = [int(coefs[j] * scale) for j in cols]
+        g = math.gcd(*ints)
+        value = b * scale
+        allowance = weight * scale * Fraction(slack)
+        nearest = round(value / g) * g
+        if abs(value - nearest) > allowance:
+            what = ", ".join(names[i] for i in combo)
+            return system, (
+                f"rows {what}: a combination of these equalities that leaves out "
+                f"their continuous columns reads Σ a·x = {float(value):.17g} over "
+                f"integer columns with integer coefficients of gcd {g}, which no "
+                f"integer point meets (within {slack:.3g} on each row)")
+        if 2 * allowance < g:
+            system.append((combo, cols, nearest, ints))
+    return system, ""
 
 
 def _without_free_rows(A: sp.csr_matrix, rows: list[int], is_int: np.ndarray) -> list[int]:
@@ -497,7 +602,7 @@ def _eliminate_continuous(
     return [w for w in work if w[1]]
 
 
-def _has_integer_solution(system: list[tuple[list[int], list[int], int, list[int]]]) -> bool:
+def _has_integer_solution(system: list[_IntegerRow]) -> bool:
     """Whether ``Σ_k ints[k]·x[cols[k]] = b`` for every row has an integer solution
     (:func:`integer_solutions`); True when it gives up."""
     columns = sorted({j for _, cols, _, _ in system for j in cols})
@@ -512,6 +617,29 @@ def _has_integer_solution(system: list[tuple[list[int], list[int], int, list[int
         return integer_solutions(M, [b for _, _, b, _ in system], with_kernel=False) is not None
     except OverflowError:
         return True
+
+
+def _clear_row(M: list[list[int]], U: list[list[int]], i: int, r: int) -> None:
+    """Column operations on columns r.. of M, and the same on U, until row i has one
+    nonzero there at most (Euclid on its entries; the rows above are zero in these
+    columns). Raises OverflowError once an entry passes :data:`SYSTEM_MAX_ENTRY`."""
+    row = M[i]
+    n = len(row)
+    while True:
+        nz = [k for k in range(r, n) if row[k]]
+        if len(nz) <= 1:
+            return
+        k_min = min(nz, key=lambda k: abs(row[k]))
+        for k in nz:
+            if k == k_min:
+                continue
+            q = row[k] // row[k_min]
+            for other in M[i:]:
+                other[k] -= q * other[k_min]
+                if abs(other[k]) > SYSTEM_MAX_ENTRY:
+                    raise OverflowError("Hermite elimination: entries too large")
+            for other in U:
+                other[k] -= q * other[k_min]
 
 
 def integer_solutions(
@@ -535,21 +663,7 @@ def integer_solutions(
     y: list[int] = []
     r = 0
     for i, row in enumerate(M):
-        # Column operations on columns r.. until row i has one nonzero there, at column r.
-        while True:
-            nz = [k for k in range(r, n) if row[k]]
-            if len(nz) <= 1:
-                break
-            k_min = min(nz, key=lambda k: abs(row[k]))
-            for k in nz:
-                if k != k_min:
-                    q = row[k] // row[k_min]
-                    for other in M[i:]:  # the rows above are zero in these columns
-                        other[k] -= q * other[k_min]
-                        if abs(other[k]) > SYSTEM_MAX_ENTRY:
-                            raise OverflowError("Hermite elimination: entries too large")
-                    for other in U:
-                        other[k] -= q * other[k_min]
+        _clear_row(M, U, i, r)
         nz = [k for k in range(r, n) if row[k]]
         target = rhs[i] - sum(row[k] * y[k] for k in range(r))
         if not nz:  # a row dependent on the ones above
