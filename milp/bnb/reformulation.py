@@ -42,7 +42,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
 
 import numpy as np
@@ -164,23 +164,53 @@ def lll_reduced(basis: list[list[int]], delta: Fraction = LLL_DELTA) -> list[lis
     unimodular operations change the vectors (``b_k −= q·b_l``, swaps): the lattice is the
     same whatever the reduction achieves.
     """
-    b = [list(v) for v in basis]
-    k_max = len(b)
+    lll = _IntegralLLL(basis, delta)
+    k_max = len(lll.b)
     if k_max <= 1:
-        return b
-    p, q = delta.numerator, delta.denominator
+        return lll.b
+    lll.gram_schmidt(0)
+    lll.done = 1
+    k = 1
+    while k < k_max:
+        if k >= lll.done:
+            lll.gram_schmidt(k)
+            lll.done = k + 1
+        lll.reduce(k, k - 1)
+        if lll.lovasz_fails(k):
+            lll.exchange(k)
+            k = max(1, k - 1)
+        else:
+            for ell in range(k - 2, -1, -1):
+                lll.reduce(k, ell)
+            k += 1
+    return lll.b
 
-    def dot(u: list[int], v: list[int]) -> int:
-        return sum(x * y for x, y in zip(u, v, strict=True))
 
-    # d[0] = 1 and d[i + 1] the Gram determinant of b[0..i]; lam[k][j] for j < k.
-    d = [1] + [0] * k_max
-    lam = [[0] * k_max for _ in range(k_max)]
-    done = 0  # Gram–Schmidt data is known for b[0..done-1]
+def _dot(u: list[int], v: list[int]) -> int:
+    return sum(x * y for x, y in zip(u, v, strict=True))
 
-    def gram_schmidt(k: int) -> None:
+
+class _IntegralLLL:
+    """The state of Cohen's integral LLL (:func:`lll_reduced`) and its three steps.
+
+    ``b`` holds the vectors, ``d[0] = 1`` and ``d[i + 1]`` the Gram determinant of
+    ``b[0..i]``, ``lam[k][j]`` (j < k) the scaled Gram–Schmidt coefficients; both are known
+    for ``b[0..done-1]``.
+    """
+
+    def __init__(self, basis: list[list[int]], delta: Fraction):
+        self.b = [list(v) for v in basis]
+        k_max = len(self.b)
+        self.p, self.q = delta.numerator, delta.denominator
+        self.d = [1] + [0] * k_max
+        self.lam = [[0] * k_max for _ in range(k_max)]
+        self.done = 0
+
+    def gram_schmidt(self, k: int) -> None:
+        """``d[k + 1]`` and ``lam[k][j]`` of b_k, from those of the vectors before it."""
+        b, d, lam = self.b, self.d, self.lam
         for j in range(k + 1):
-            u = dot(b[k], b[j])
+            u = _dot(b[k], b[j])
             for i in range(j):
                 u = (d[i + 1] * u - lam[k][i] * lam[j][i]) // d[i]
             if j < k:
@@ -188,7 +218,9 @@ def lll_reduced(basis: list[list[int]], delta: Fraction = LLL_DELTA) -> list[lis
             else:
                 d[k + 1] = u
 
-    def reduce(k: int, ell: int) -> None:  # size-reduce b_k against b_ell
+    def reduce(self, k: int, ell: int) -> None:
+        """Size-reduce b_k against b_ell (subtract the nearest integer multiple)."""
+        b, d, lam = self.b, self.d, self.lam
         if 2 * abs(lam[k][ell]) > d[ell + 1]:
             r = (2 * lam[k][ell] + d[ell + 1]) // (2 * d[ell + 1])  # nearest integer
             b[k] = [x - r * y for x, y in zip(b[k], b[ell], strict=True)]
@@ -196,35 +228,25 @@ def lll_reduced(basis: list[list[int]], delta: Fraction = LLL_DELTA) -> list[lis
             for i in range(ell):
                 lam[k][i] -= r * lam[ell][i]
 
-    def exchange(k: int) -> None:  # swap b_{k-1} and b_k
+    def lovasz_fails(self, k: int) -> bool:
+        """Whether b_{k-1} and b_k break Lovász's condition (they are to be swapped)."""
+        d, lam = self.d, self.lam
+        # Lovász: d_{k+1}·d_{k-1} ≥ δ·d_k² − lam², scaled by δ's denominator.
+        return self.q * d[k + 1] * d[k - 1] < self.p * d[k] * d[k] - self.q * lam[k][k - 1] ** 2
+
+    def exchange(self, k: int) -> None:
+        """Swap b_{k-1} and b_k, and bring d and lam up to date."""
+        b, d, lam = self.b, self.d, self.lam
         b[k], b[k - 1] = b[k - 1], b[k]
         for j in range(k - 1):
             lam[k][j], lam[k - 1][j] = lam[k - 1][j], lam[k][j]
         mu = lam[k][k - 1]
         new = (d[k - 1] * d[k + 1] + mu * mu) // d[k]
-        for i in range(k + 1, done):
+        for i in range(k + 1, self.done):
             t = lam[i][k]
             lam[i][k] = (d[k + 1] * lam[i][k - 1] - mu * t) // d[k]
             lam[i][k - 1] = (new * t + mu * lam[i][k]) // d[k + 1]
         d[k] = new
-
-    gram_schmidt(0)
-    done = 1
-    k = 1
-    while k < k_max:
-        if k >= done:
-            gram_schmidt(k)
-            done = k + 1
-        reduce(k, k - 1)
-        # Lovász: d_{k+1}·d_{k-1} ≥ δ·d_k² − lam², scaled by δ's denominator.
-        if q * d[k + 1] * d[k - 1] < p * d[k] * d[k] - q * lam[k][k - 1] ** 2:
-            exchange(k)
-            k = max(1, k - 1)
-        else:
-            for ell in range(k - 2, -1, -1):
-                reduce(k, ell)
-            k += 1
-    return b
 
 
 def nearest_point(x0: list[int], basis: list[list[int]], target: np.ndarray) -> list[int]:
@@ -325,17 +347,57 @@ def _reformulated(
 ) -> Model | None:
     """The problem over ``(λ, the columns outside the system)``, minimising its internal
     objective (constant aside); None when no λ puts ``x₀ + Qλ`` in the box."""
-    d = problem.data
     J = np.array(system.columns)
-    n_J, k = Q.shape
     others = np.setdiff1d(np.arange(problem.n), J)
-    is_int = np.zeros(problem.n, dtype=bool)
-    is_int[problem.int_idx] = True
     lo_J, hi_J = lower[J] - x0, upper[J] - x0  # l − x₀ ≤ Qλ ≤ u − x₀
     lam_lo, lam_hi = _lambda_bounds(Q, lo_J, hi_J)
     if lam_lo is None:
         return None
     reach = np.maximum(np.abs(lam_lo), np.abs(lam_hi))  # the largest |λ_i| in the box
+    model, position = _lambda_model(problem, others, lam_lo, lam_hi, lower, upper)
+    rows = _Rows()
+    for t in range(Q.shape[0]):  # the system's columns' bounds, as rows in λ
+        nz = np.flatnonzero(Q[t])
+        if nz.size and (np.isfinite(lo_J[t]) or np.isfinite(hi_J[t])):
+            rows.add(nz.tolist(), Q[t, nz].tolist(), float(lo_J[t]), float(hi_J[t]))
+    _add_substituted_rows(rows, problem, system, x0, Q, position, reach)
+    if rows.cols:
+        n_rows = len(rows.cols)
+        model.add_rows(rows.cols, rows.vals, rows.lo, rows.hi,
+                       labels=[f"r{i}" for i in range(n_rows)],
+                       provenances=["lattice reformulation"] * n_rows, metas=[None] * n_rows)
+    cost = problem.data.cost
+    objective = {i: float(v) for i, v in enumerate(cost[J] @ Q) if v != 0}
+    objective.update({int(position[j]): float(cost[j]) for j in others.tolist() if cost[j]})
+    model.set_objective(LinExpr(objective, float(cost[J] @ x0)))
+    return model
+
+
+@dataclass
+class _Rows:
+    """The rewritten model's rows as they are made: columns, values and sides of each."""
+
+    cols: list[list[int]] = field(default_factory=list)
+    vals: list[list[float]] = field(default_factory=list)
+    lo: list[float] = field(default_factory=list)
+    hi: list[float] = field(default_factory=list)
+
+    def add(self, cols: list[int], vals: list[float], lo: float, hi: float) -> None:
+        self.cols.append(cols)
+        self.vals.append(vals)
+        self.lo.append(lo)
+        self.hi.append(hi)
+
+
+def _lambda_model(
+    problem: Problem, others: np.ndarray, lam_lo: np.ndarray, lam_hi: np.ndarray,
+    lower: np.ndarray, upper: np.ndarray,
+) -> tuple[Model, np.ndarray]:
+    """The rewritten model's columns, λ first, then the columns outside the system in the
+    box; and each original column's position among them (−1 for the system's)."""
+    k = lam_lo.size
+    is_int = np.zeros(problem.n, dtype=bool)
+    is_int[problem.int_idx] = True
     model = Model("lattice")
     model.add_columns([f"lambda{i}" for i in range(k)], lam_lo, lam_hi, kind="integer")
     for j in others.tolist():
@@ -343,63 +405,63 @@ def _reformulated(
                          kind="integer" if is_int[j] else "continuous")
     position = np.full(problem.n, -1, dtype=np.int64)
     position[others] = k + np.arange(others.size)
-    cols: list[list[int]] = []
-    vals: list[list[float]] = []
-    row_lo: list[float] = []
-    row_hi: list[float] = []
-    for t in range(n_J):  # the system's columns' bounds, as rows in λ
-        nz = np.flatnonzero(Q[t])
-        if nz.size and (np.isfinite(lo_J[t]) or np.isfinite(hi_J[t])):
-            cols.append(nz.tolist())
-            vals.append(Q[t, nz].tolist())
-            row_lo.append(float(lo_J[t]))
-            row_hi.append(float(hi_J[t]))
+    return model, position
+
+
+def _add_substituted_rows(
+    rows: _Rows, problem: Problem, system: System, x0: np.ndarray, Q: np.ndarray,
+    position: np.ndarray, reach: np.ndarray,
+) -> None:
+    """Every model row outside the system, with ``x_J = x₀ + Qλ`` substituted."""
+    d = problem.data
     A = sp.csr_matrix(d.A)
     m = d.m if problem.model_rows is None else problem.model_rows
     in_system = set(system.rows)
     where_J = np.full(problem.n, -1, dtype=np.int64)
-    where_J[J] = np.arange(n_J)
-    for i in range(m):  # every other model row, with x_J = x₀ + Qλ substituted
+    where_J[system.columns] = np.arange(len(system.columns))
+    for i in range(m):
         if i in in_system:
             continue
         s, e = A.indptr[i], A.indptr[i + 1]
         ci, ai = A.indices[s:e], A.data[s:e]
         t = where_J[ci]
         on_J = t >= 0
+        k = Q.shape[1]
         lam_coef = ai[on_J] @ Q[t[on_J]] if on_J.any() else np.zeros(k)
         shift = float(ai[on_J] @ x0[t[on_J]]) if on_J.any() else 0.0
         row_cols = np.flatnonzero(lam_coef).tolist() + position[ci[~on_J]].tolist()
         row_vals = lam_coef[lam_coef != 0].tolist() + ai[~on_J].tolist()
         if not row_cols:
             continue
-        cols.append(row_cols)
-        vals.append(row_vals)
-        # The substitution is float arithmetic, and the engine's row tolerance is absolute:
-        # a shift of 2e10 carries a rounding of 4e-6, more than the tolerance, and a point
-        # of the original row would miss the rewritten one (MIPLIB-free: the float_sums
-        # family of tests/milp/model_families.py, seed 99, called infeasible). Each side is
-        # widened by a bound on that rounding, so the rewritten model loses no point; the
-        # points it gives are checked on the original rows before they count.
-        terms = 0.0
-        if on_J.any():
-            on_lam = np.abs(ai[on_J]) @ np.abs(Q[t[on_J]])  # |a|·|Q| per λ_i (0·inf is 0)
-            used = on_lam > 0
-            terms = float(np.abs(ai[on_J]) @ np.abs(x0[t[on_J]])) + float(
-                on_lam[used] @ reach[used])
-        slack = (e - s + k + 2) * SUBSTITUTION_ROUNDING * (
-            terms + max(abs(float(d.row_lower[i])) if math.isfinite(d.row_lower[i]) else 0.0,
-                        abs(float(d.row_upper[i])) if math.isfinite(d.row_upper[i]) else 0.0))
-        row_lo.append(float(d.row_lower[i]) - shift - slack)
-        row_hi.append(float(d.row_upper[i]) - shift + slack)
-    if cols:
-        model.add_rows(cols, vals, row_lo, row_hi, labels=[f"r{i}" for i in range(len(cols))],
-                       provenances=["lattice reformulation"] * len(cols),
-                       metas=[None] * len(cols))
-    cost = d.cost
-    objective = {i: float(v) for i, v in enumerate(cost[J] @ Q) if v != 0}
-    objective.update({int(position[j]): float(cost[j]) for j in others.tolist() if cost[j]})
-    model.set_objective(LinExpr(objective, float(cost[J] @ x0)))
-    return model
+        slack = _substitution_slack(ai[on_J], t[on_J], x0, Q, reach, e - s,
+                                    float(d.row_lower[i]), float(d.row_upper[i]))
+        rows.add(row_cols, row_vals, float(d.row_lower[i]) - shift - slack,
+                 float(d.row_upper[i]) - shift + slack)
+
+
+def _substitution_slack(
+    a: np.ndarray, t: np.ndarray, x0: np.ndarray, Q: np.ndarray, reach: np.ndarray,
+    length: int, row_lower: float, row_upper: float,
+) -> float:
+    """How far the float arithmetic of a row's substitution may move it: its terms on the
+    system's columns are ``a`` at positions ``t`` of x₀ and Q, and ``length`` its nonzeros.
+
+    The substitution is float arithmetic, and the engine's row tolerance is absolute: a
+    shift of 2e10 carries a rounding of 4e-6, more than the tolerance, and a point of the
+    original row would miss the rewritten one (MIPLIB-free: the float_sums family of
+    tests/milp/model_families.py, seed 99, called infeasible). Each side is widened by a
+    bound on that rounding, so the rewritten model loses no point; the points it gives are
+    checked on the original rows before they count.
+    """
+    k = Q.shape[1]
+    terms = 0.0
+    if a.size:
+        on_lam = np.abs(a) @ np.abs(Q[t])  # |a|·|Q| per λ_i (0·inf is 0)
+        used = on_lam > 0
+        terms = float(np.abs(a) @ np.abs(x0[t])) + float(on_lam[used] @ reach[used])
+    return (length + k + 2) * SUBSTITUTION_ROUNDING * (
+        terms + max(abs(row_lower) if math.isfinite(row_lower) else 0.0,
+                    abs(row_upper) if math.isfinite(row_upper) else 0.0))
 
 
 def _lambda_bounds(
