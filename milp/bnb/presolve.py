@@ -229,20 +229,66 @@ def _reduce(problem: Problem, feas_tol: float) -> Presolved | None:
     """Steps 1–3; None when they remove nothing or give up (see :func:`presolve`)."""
     if problem.is_quadratic:
         return None
+    is_int = np.zeros(problem.n, dtype=bool)
+    is_int[problem.int_idx] = True
+    box = _propagated_and_probed(problem, feas_tol, is_int)
+    if box is None:
+        return None
+    lo, hi, probing_fixings = box
+    new_lo, new_hi, x_fixed, fixed = _fixed_columns(problem, is_int, lo, hi)
+    data = problem.data
+    A = data.A.tocsr()
+    keep_rows = ~_redundant(A, data.row_lower, data.row_upper, new_lo, new_hi,
+                            REDUNDANCY_SHARE * feas_tol)
+    keep_cols = ~fixed
+    if not keep_cols.any() or not keep_rows.any():
+        return None
+    if keep_cols.all() and keep_rows.all():
+        return None
+    columns = np.flatnonzero(keep_cols)
+    rows = np.flatnonzero(keep_rows)
+    A_rows = A[rows]
+    shift = A_rows[:, np.flatnonzero(fixed)] @ x_fixed[fixed]
+    reduced = LPData(
+        sp.csr_matrix(A_rows[:, columns]),
+        data.row_lower[rows] - shift,
+        data.row_upper[rows] - shift,
+        data.cost[columns].copy(),
+        new_lo[columns].copy(),
+        new_hi[columns].copy(),
+        None,
+    )
+    c0 = problem.c0 + float(data.cost[fixed] @ x_fixed[fixed])
+    reduced_problem = _reduced_problem(problem, reduced, c0, columns, rows, is_int, new_lo,
+                                       new_hi)
+    return Presolved(reduced_problem, columns, rows, x_fixed, probing_fixings)
+
+
+def _propagated_and_probed(
+    problem: Problem, feas_tol: float, is_int: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, int] | None:
+    """Steps 1 and 2: the root's box propagated, then probed on its one-hot groups, and how
+    many integer columns the probing fixed beyond the propagation; None when either proves
+    the root infeasible (the search then proves it as before)."""
     propagator = Propagator(problem, feas_tol)
     root = propagator.run(problem.lower, problem.upper)
     if root.infeasible or root.box is None:
         return None
     lo, hi = root.box
-    is_int = np.zeros(problem.n, dtype=bool)
-    is_int[problem.int_idx] = True
     fixed_before = int(np.count_nonzero(is_int & (lo == hi)))
     probed = _probe_one_hot(problem, propagator, lo, hi)
     if probed is None:
         return None
     lo, hi = probed
-    probing_fixings = int(np.count_nonzero(is_int & (lo == hi))) - fixed_before
+    return lo, hi, int(np.count_nonzero(is_int & (lo == hi))) - fixed_before
 
+
+def _fixed_columns(
+    problem: Problem, is_int: np.ndarray, lo: np.ndarray, hi: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Step 3's fixings over the propagated box (lo, hi): the new bounds (the box's for the
+    integer columns, the model's own for the continuous ones, fixed columns at their
+    value), the fixed columns' values and which columns are fixed."""
     own_lo, own_hi = problem.lower, problem.upper
     new_lo = np.where(is_int, lo, own_lo)
     new_hi = np.where(is_int, hi, own_hi)
@@ -257,52 +303,29 @@ def _reduce(problem: Problem, feas_tol: float) -> Presolved | None:
     fixed |= at_lower | at_upper | (own_lo == own_hi)
     x_fixed[own_lo == own_hi] = own_lo[own_lo == own_hi]
     new_lo[fixed] = new_hi[fixed] = x_fixed[fixed]
+    return new_lo, new_hi, x_fixed, fixed
 
-    data = problem.data
-    A = data.A.tocsr()
-    keep_rows = ~_redundant(A, data.row_lower, data.row_upper, new_lo, new_hi,
-                            REDUNDANCY_SHARE * feas_tol)
-    keep_cols = ~fixed
-    if not keep_cols.any() or not keep_rows.any():
-        return None
-    if keep_cols.all() and keep_rows.all():
-        return None
-    columns = np.flatnonzero(keep_cols)
-    rows = np.flatnonzero(keep_rows)
-    A_rows = A[rows]
-    shift = A_rows[:, np.flatnonzero(fixed)] @ x_fixed[fixed]
-    reduced_A = sp.csr_matrix(A_rows[:, columns])
-    reduced = LPData(
-        reduced_A,
-        data.row_lower[rows] - shift,
-        data.row_upper[rows] - shift,
-        data.cost[columns].copy(),
-        new_lo[columns].copy(),
-        new_hi[columns].copy(),
-        None,
-    )
+
+def _reduced_problem(
+    problem: Problem, reduced: LPData, c0: float, columns: np.ndarray, rows: np.ndarray,
+    is_int: np.ndarray, new_lo: np.ndarray, new_hi: np.ndarray,
+) -> Problem:
+    """The problem over the kept ``columns`` and ``rows`` (their data ``reduced``, the
+    objective constant ``c0`` with the fixed columns' part): its integer columns, one-hot
+    groups, objective integrality, bounds and structures in the new indices."""
     new_index = np.full(problem.n, -1, dtype=np.int64)
     new_index[columns] = np.arange(columns.size)
     int_idx = new_index[problem.int_idx]
     int_idx = int_idx[int_idx >= 0]
     red_is_int = is_int[columns]
-    row_names = problem.model.matrix().row_names
-    groups = find_one_hot_groups(
-        reduced_A, reduced.row_lower, reduced.row_upper, red_is_int,
-        reduced.col_lower, reduced.col_upper, [row_names[i] for i in rows],
-    )
-    group_of = np.full(columns.size, -1, dtype=np.int64)
-    for g_id in range(len(groups) - 1, -1, -1):  # first group wins, as in build_problem
-        group_of[groups[g_id].members] = g_id
+    groups, group_of = _reduced_groups(problem, reduced, rows, red_is_int)
     cost = reduced.cost
     integral = bool(not np.any(cost[~red_is_int] != 0.0)
                     and np.all(cost[red_is_int] == np.round(cost[red_is_int])))
-    model_lower = np.where(is_int, new_lo, problem.model_lower)[columns]
-    model_upper = np.where(is_int, new_hi, problem.model_upper)[columns]
-    reduced_problem = dataclasses.replace(
+    return dataclasses.replace(
         problem,
         data=reduced,
-        c0=problem.c0 + float(data.cost[fixed] @ x_fixed[fixed]),
+        c0=c0,
         lower=reduced.col_lower.copy(),
         upper=reduced.col_upper.copy(),
         int_idx=int_idx,
@@ -310,14 +333,28 @@ def _reduce(problem: Problem, feas_tol: float) -> Presolved | None:
         groups=groups,
         group_of=group_of,
         integral_objective=integral,
-        model_lower=model_lower,
-        model_upper=model_upper,
+        model_lower=np.where(is_int, new_lo, problem.model_lower)[columns],
+        model_upper=np.where(is_int, new_hi, problem.model_upper)[columns],
         priority=None if problem.priority is None else problem.priority[columns],
         propagated_rows=None,
         model_rows=rows.size,
         structures=[_remapped(st, new_index) for st in problem.structures],
     )
-    return Presolved(reduced_problem, columns, rows, x_fixed, probing_fixings)
+
+
+def _reduced_groups(
+    problem: Problem, reduced: LPData, rows: np.ndarray, red_is_int: np.ndarray
+) -> tuple[list, np.ndarray]:
+    """The one-hot groups of the reduced rows and each column's group (−1: none)."""
+    row_names = problem.model.matrix().row_names
+    groups = find_one_hot_groups(
+        reduced.A, reduced.row_lower, reduced.row_upper, red_is_int,
+        reduced.col_lower, reduced.col_upper, [row_names[i] for i in rows],
+    )
+    group_of = np.full(reduced.A.shape[1], -1, dtype=np.int64)
+    for g_id in range(len(groups) - 1, -1, -1):  # first group wins, as in build_problem
+        group_of[groups[g_id].members] = g_id
+    return groups, group_of
 
 
 def _probe_one_hot(
