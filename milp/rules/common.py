@@ -8,11 +8,9 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
-
 from ..errors import ModelError
 from ..model import ExprLike, Kind, LinExpr, Model, Var
-from .table import Block, Items, Table, concatenate
+from .table import Table
 
 #: ε relative to the magnitude max(|m|, |M|) of f (see :func:`default_eps`).
 EPS_RELATIVE = 1e-5
@@ -208,58 +206,12 @@ class Application:
     record: RuleRows
 
 
-def _shape(app: Application) -> tuple[Any, ...]:
-    return (tuple(len(c) if isinstance(c, list) else -1 for c in app.columns.values()),
-            tuple(len(e.terms) for e in app.affine.values()))
-
-
-def _items(run: Sequence[Application]) -> Items:
-    """Applications of one shape as the arrays a table writes from."""
-    k, first = len(run), run[0]
-    items = Items(k)
-    for name, cols in first.columns.items():
-        shape = (k, len(cols)) if isinstance(cols, list) else (k,)
-        items.columns[name] = np.array([a.columns[name] for a in run],
-                                       dtype=np.int64).reshape(shape)
-    for name, e in first.affine.items():
-        t = len(e.terms)
-        exprs = [a.affine[name] for a in run]
-        items.affine[name] = (
-            np.array([list(x.terms) for x in exprs], dtype=np.int64).reshape(k, t),
-            np.array([list(x.terms.values()) for x in exprs], dtype=float).reshape(k, t),
-            np.array([x.constant for x in exprs], dtype=float))
-    for name in first.constants:
-        items.constants[name] = np.array([a.constants[name] for a in run], dtype=float)
-    return items
-
-
-SMALL_BATCH = 16
-"""Up to this many applications are written from plain numbers (:meth:`Table.rows`), more as
-arrays (:meth:`Table.block`): the same rows either way, whichever is cheaper to make."""
-
-
-def block_of(table: Table, applications: Sequence[Application]) -> Block:
-    """The rows of the applications, in order: each run of one shape written as one batch."""
-    blocks, start = [], 0
-    for i in range(1, len(applications) + 1):
-        if i == len(applications) or _shape(applications[i]) != _shape(applications[start]):
-            blocks.append(table.block(_items(applications[start:i])))
-            start = i
-    return concatenate(blocks)
-
-
 def rows_of(tables: Sequence[Table], applications: Sequence[Application]
             ) -> tuple[tuple[Any, ...], list[int]]:
     """The rows of every application (the rows of each table in turn), in the form
-    :meth:`milp.model.Model.add_rule_rows` takes, and each application's row count."""
-    if len(applications) > SMALL_BATCH and len(tables) == 1:
-        block = block_of(tables[0], applications)
-        return block.csr(), block.counts
-    per_app = [[row for t in tables for row in t.rows_for(a.columns, a.affine, a.constants)]
-               for a in applications]
-    flat = [row for rows in per_app for row in rows]
-    return (([r[0] for r in flat], [r[1] for r in flat], [r[2] for r in flat],
-             [r[3] for r in flat]), [len(rows) for rows in per_app])
+    :meth:`milp.model.Model.add_rule_rows` takes, and each application's row count (the
+    first table picks the writer: :meth:`Table.rows_of`)."""
+    return tables[0].rows_of(applications, then=tables[1:])
 
 
 def write(

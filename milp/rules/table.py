@@ -29,6 +29,8 @@ yet). A :class:`Table` then does three things with its rows:
 Every form of a rule (one application, a batch of them, the regions of a piecewise-linear
 approximation) goes through one of the two, both read off the same rows, so a rule's rows
 are spelled once (the tests check that the two write the same numbers to the last bit).
+Where a rule writes its applications (:func:`milp.rules.common.write`), :meth:`Table.rows_of`
+picks one of the two by their number (:attr:`Table.SMALL_BATCH`).
 
 Moving terms over. A row is stored as ``lower ≤ Σ aⱼ xⱼ ≤ upper``: the slots of the right
 side move to the left with their sign flipped, the constants of both sides go to the bound
@@ -42,7 +44,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -55,6 +57,11 @@ _INF = float(np.inf)
 #: What an affine slot is filled with: anything with ``terms`` (column → coefficient) and
 #: ``constant``, such as a :class:`milp.model.LinExpr`.
 LinExprLike = Any
+
+#: One application of a table: anything with ``columns`` (slot name → a column index or a list
+#: of them), ``affine`` (slot name → a :data:`LinExprLike`) and ``constants`` (constant name →
+#: float), such as a :class:`milp.rules.common.Application`.
+ApplicationLike = Any
 
 
 class Expr:
@@ -525,6 +532,42 @@ class Block:
         return self.indptr, self.indices, self.data, self.lower, self.upper
 
 
+def _shape(app: ApplicationLike) -> tuple[Any, ...]:
+    """What must agree for applications to share one batch: each list's and each f's length."""
+    return (tuple(len(c) if isinstance(c, list) else -1 for c in app.columns.values()),
+            tuple(len(e.terms) for e in app.affine.values()))
+
+
+def _runs(applications: Sequence[ApplicationLike]) -> list[Sequence[ApplicationLike]]:
+    """The applications cut into runs of one shape, in order."""
+    runs, start = [], 0
+    for i in range(1, len(applications) + 1):
+        if i == len(applications) or _shape(applications[i]) != _shape(applications[start]):
+            runs.append(applications[start:i])
+            start = i
+    return runs
+
+
+def _items(run: Sequence[ApplicationLike]) -> Items:
+    """Applications of one shape as the arrays a table writes from."""
+    k, first = len(run), run[0]
+    items = Items(k)
+    for name, cols in first.columns.items():
+        shape = (k, len(cols)) if isinstance(cols, list) else (k,)
+        items.columns[name] = np.array([a.columns[name] for a in run],
+                                       dtype=np.int64).reshape(shape)
+    for name, e in first.affine.items():
+        t = len(e.terms)
+        exprs = [a.affine[name] for a in run]
+        items.affine[name] = (
+            np.array([list(x.terms) for x in exprs], dtype=np.int64).reshape(k, t),
+            np.array([list(x.terms.values()) for x in exprs], dtype=float).reshape(k, t),
+            np.array([x.constant for x in exprs], dtype=float))
+    for name in first.constants:
+        items.constants[name] = np.array([a.constants[name] for a in run], dtype=float)
+    return items
+
+
 @dataclass
 class Table:
     """A rule: its name, what it states, and its rows as written in the paper's notation.
@@ -538,11 +581,17 @@ class Table:
     rows : list of Row
         The rows, in the order they are written (a row with an ``each`` slot stands for
         one row per column of its list).
+    SMALL_BATCH : int
+        The choice of writer (:meth:`rows_of`): up to this many applications are written
+        one by one from plain numbers (:meth:`rows_for`), more as arrays (:meth:`block`).
     """
 
     rule: str
     meaning: str
     rows: Sequence[Row]
+    SMALL_BATCH: ClassVar[int] = 16
+    """Up to this many applications are written from plain numbers (:meth:`rows_for`), more as
+    arrays (:meth:`block`): the same rows either way, whichever is cheaper to make."""
     _compiled: list[_Compiled] = field(init=False, repr=False)
     _source: str = field(init=False, repr=False)
     _rows_for: Callable[..., list[tuple[list[int], list[float], float, float]]] = field(
@@ -576,6 +625,27 @@ class Table:
         when the table is made (:attr:`source`).
         """
         return self._rows_for(columns, affine, constants)
+
+    def rows_of(self, applications: Sequence[ApplicationLike], then: Sequence[Table] = ()
+                ) -> tuple[tuple[Any, ...], list[int]]:
+        """The rows of the applications, in order, in the form
+        :meth:`milp.model.Model.add_rule_rows` takes, and each application's row count.
+
+        The one place where the writer is chosen: more than :attr:`SMALL_BATCH` applications
+        are written as arrays (:meth:`block`, each run of one shape as one batch), fewer one
+        by one as lists (:meth:`rows_for`). With ``then``, each application's rows are this
+        table's followed by those of each table of ``then`` in turn (as rule 4 writes its
+        tightening rows), written as lists.
+        """
+        if len(applications) > self.SMALL_BATCH and not then:
+            block = concatenate([self.block(_items(run)) for run in _runs(applications)])
+            return block.csr(), block.counts
+        tables = [self, *then]
+        per_app = [[row for t in tables for row in t.rows_for(a.columns, a.affine, a.constants)]
+                   for a in applications]
+        flat = [row for rows in per_app for row in rows]
+        return (([r[0] for r in flat], [r[1] for r in flat], [r[2] for r in flat],
+                 [r[3] for r in flat]), [len(rows) for rows in per_app])
 
     def block(self, items: Items) -> Block:
         """The rows of k applications with the same shape, application by application.
