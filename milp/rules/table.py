@@ -24,7 +24,8 @@ yet). A :class:`Table` then does three things with its rows:
   hundreds of applications: a piecewise-linear approximation's regions);
 - :meth:`Table.rows_for` writes them for one application as plain lists, by a small Python
   function the table generates from its rows when it is made (:attr:`Table.source` shows
-  it): cheaper than arrays for a handful of rows.
+  it, and a traceback from inside it shows the generated line: the source is registered
+  with :mod:`linecache` as ``<table of rule 1>``): cheaper than arrays for a handful of rows.
 
 Every form of a rule (one application, a batch of them, the regions of a piecewise-linear
 approximation) goes through one of the two, both read off the same rows, so a rule's rows
@@ -42,6 +43,7 @@ reassociation).
 
 from __future__ import annotations
 
+import linecache
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
@@ -446,8 +448,8 @@ def _source(compiled_rows: list[_Compiled], rule: str) -> str:
             lines.append(f"    col_{name} = columns[{name!r}]")
     lines += [f"    k_{name} = constants[{name!r}]" for name in constants]
     lines.append("    rows = []")
-    for c in compiled_rows:
-        lines.append(f"    # {c.row.text()}")
+    for number, c in enumerate(compiled_rows, start=1):
+        lines.append(f"    # row {number}: {c.row.text()}")
 
         def side(parts: list[tuple[str | None, Expr]]) -> str | None:
             total = None
@@ -486,6 +488,31 @@ def _source(compiled_rows: list[_Compiled], rule: str) -> str:
             lines.append(f"    rows += [{row} for each in col_{c.each}]")
     lines.append("    return rows")
     return "\n".join(lines) + "\n"
+
+
+def _registered(source: str, name: str) -> str:
+    """Enter ``source`` in :mod:`linecache` under ``name`` and return the name: ``name``
+    itself, or ``name`` with ``#2``, ``#3`` … when another table's source holds it (three
+    tables are called "rule 4"). A traceback, pdb and :func:`inspect.getsource` read the
+    generated lines from there. (The entry has no modification time, so
+    :func:`linecache.checkcache` keeps it.)"""
+    filename, number = name, 1
+    while True:
+        entry = (len(source), None, source.splitlines(keepends=True), filename)
+        if linecache.cache.setdefault(filename, entry) == entry:
+            return filename
+        number += 1
+        filename = f"{name[:-1]} #{number}>"
+
+
+def _writer(source: str, name: str) -> Callable[..., list[tuple[list[int], list[float], float,
+                                                             float]]]:
+    """The function ``rows_for`` that ``source`` defines, compiled under a file name of its own
+    (:func:`_registered`), so that an error inside it shows the generated line."""
+    filename = _registered(source, name)
+    namespace: dict[str, Any] = {"inf": _INF}
+    exec(compile(source, filename, "exec"), namespace)
+    return namespace["rows_for"]
 
 
 # ----------------------------------------------------------------------------
@@ -601,9 +628,7 @@ class Table:
         self.rows = list(self.rows)
         self._compiled = [_Compiled.of(r) for r in self.rows]
         self._source = _source(self._compiled, self.rule)
-        namespace: dict[str, Any] = {"inf": _INF}
-        exec(compile(self._source, f"<table of {self.rule}>", "exec"), namespace)
-        self._rows_for = namespace["rows_for"]
+        self._rows_for = _writer(self._source, f"<table of {self.rule}>")
 
     def forms(self) -> list[str]:
         """Each row in the paper's notation, as the table writes it."""
@@ -611,7 +636,10 @@ class Table:
 
     @property
     def source(self) -> str:
-        """The Python function :meth:`rows_for` runs, generated from the table's rows."""
+        """The Python function :meth:`rows_for` runs, generated from the table's rows (each
+        row's lines under a comment with the row as :meth:`forms` prints it). It is entered in
+        :mod:`linecache` as the file ``<table of RULE>``, so that a traceback or pdb inside it
+        shows its lines."""
         return self._source
 
     def rows_for(self, columns: Mapping[str, Any], affine: Mapping[str, LinExprLike],
