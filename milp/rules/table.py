@@ -432,7 +432,18 @@ def _constant_names(e: Expr) -> set[str]:
 
 def _source(compiled_rows: list[_Compiled], rule: str) -> str:
     """The Python function that writes one application's rows as lists (see
-    :meth:`Table.rows_for`), generated from the table."""
+    :meth:`Table.rows_for`), generated from the table: its reads of the slots and constants,
+    then each row's lines in table order."""
+    lines = _preamble_source(compiled_rows, rule)
+    for number, c in enumerate(compiled_rows, start=1):
+        lines += _row_source(number, c)
+    lines.append("    return rows")
+    return "\n".join(lines) + "\n"
+
+
+def _preamble_source(compiled_rows: list[_Compiled], rule: str) -> list[str]:
+    """The function's head: each slot's columns (an affine slot's as two lists) and each
+    constant read into a local once, in name order, and the empty list of rows."""
     slots = {name: kind for c in compiled_rows for kind, name, _ in c.terms_expr}
     exprs = [e for c in compiled_rows for e in [x for *_, x in c.terms_expr]
              + [x for _, x in c.left_expr + c.right_expr]]
@@ -448,46 +459,57 @@ def _source(compiled_rows: list[_Compiled], rule: str) -> str:
             lines.append(f"    col_{name} = columns[{name!r}]")
     lines += [f"    k_{name} = constants[{name!r}]" for name in constants]
     lines.append("    rows = []")
-    for number, c in enumerate(compiled_rows, start=1):
-        lines.append(f"    # row {number}: {c.row.text()}")
+    return lines
 
-        def side(parts: list[tuple[str | None, Expr]]) -> str | None:
-            total = None
-            for name, e in parts:
-                term = _python(e) if name is None else f"({_python(e)} * f_{name}.constant)"
-                total = term if total is None else f"({total} + {term})"
-            return total
 
-        left, right = side(c.left_expr), side(c.right_expr)
-        if left is None:
-            bound = "0.0" if right is None else right
-        else:
-            bound = f"(-{left})" if right is None else f"({right} - {left})"
-        lower, upper = {"<=": ("-inf", "bound"), ">=": ("bound", "inf"),
-                        "==": ("bound", "bound")}[c.row.sense]
-        lines.append(f"    bound = {bound}")
-        cols, vals = [], []
-        for t, (kind, name, e) in enumerate(c.terms_expr):
-            lines.append(f"    a{t} = {_python(e)}")
-            if kind == "column":
-                cols.append(f"col_{name}")
-                vals.append(f"a{t}")
-            elif kind == "each":
-                cols.append("each")
-                vals.append(f"a{t}")
-            elif kind == "sum":
-                cols.append(f"*col_{name}")
-                vals.append(f"*([a{t}] * len(col_{name}))")
-            else:
-                cols.append(f"*cols_{name}")
-                vals.append(f"*[a{t} * v for v in vals_{name}]")
-        row = f"([{', '.join(cols)}], [{', '.join(vals)}], {lower}, {upper})"
-        if c.each is None:
-            lines.append(f"    rows.append({row})")
-        else:
-            lines.append(f"    rows += [{row} for each in col_{c.each}]")
-    lines.append("    return rows")
-    return "\n".join(lines) + "\n"
+def _row_source(number: int, c: _Compiled) -> list[str]:
+    """One row's lines: the row as printed, its bound, each term's coefficient ``a<t>``, and
+    the statement that appends the row (once per column of its ``each`` list, if it has one)."""
+    lower, upper = {"<=": ("-inf", "bound"), ">=": ("bound", "inf"),
+                    "==": ("bound", "bound")}[c.row.sense]
+    lines = [f"    # row {number}: {c.row.text()}", f"    bound = {_bound_source(c)}"]
+    cols, vals = [], []
+    for t, (kind, name, e) in enumerate(c.terms_expr):
+        lines.append(f"    a{t} = {_python(e)}")
+        col, val = _TERM_SOURCE[kind]
+        cols.append(col.format(name=name, t=t))
+        vals.append(val.format(name=name, t=t))
+    row = f"([{', '.join(cols)}], [{', '.join(vals)}], {lower}, {upper})"
+    if c.each is None:
+        lines.append(f"    rows.append({row})")
+    else:
+        lines.append(f"    rows += [{row} for each in col_{c.each}]")
+    return lines
+
+
+#: Slot kind → how a term of that kind enters the row's columns and values, for slot
+#: ``{name}`` with coefficient ``a{t}``: one column; the column of the ``each`` loop; every
+#: column of a list with the one coefficient; every term of an affine slot, times its value.
+_TERM_SOURCE = {
+    "column": ("col_{name}", "a{t}"),
+    "each": ("each", "a{t}"),
+    "sum": ("*col_{name}", "*([a{t}] * len(col_{name}))"),
+    "affine": ("*cols_{name}", "*[a{t} * v for v in vals_{name}]"),
+}
+
+
+def _bound_source(c: _Compiled) -> str:
+    """The row's bound as source: right − left, each side the sum of its constants in the
+    order written (no 0 added where a side has none, as :meth:`_Compiled.bound`)."""
+    left, right = _side_source(c.left_expr), _side_source(c.right_expr)
+    if left is None:
+        return "0.0" if right is None else right
+    return f"(-{left})" if right is None else f"({right} - {left})"
+
+
+def _side_source(parts: list[tuple[str | None, Expr]]) -> str | None:
+    """One side's constants as source, summed left to right (an affine slot's constant times
+    its coefficient); None for a side without any."""
+    total = None
+    for name, e in parts:
+        term = _python(e) if name is None else f"({_python(e)} * f_{name}.constant)"
+        total = term if total is None else f"({total} + {term})"
+    return total
 
 
 def _registered(source: str, name: str) -> str:
