@@ -640,7 +640,10 @@ class Table:
     rows: Sequence[Row]
     SMALL_BATCH: ClassVar[int] = 16
     """Up to this many applications are written from plain numbers (:meth:`rows_for`), more as
-    arrays (:meth:`block`): the same rows either way, whichever is cheaper to make."""
+    arrays (:meth:`block`): the same rows either way, whichever is cheaper to make. (Two
+    writers, not one: arrays cost a setup per batch that a handful of applications does not
+    repay, the generated function a cost per application that arrays share over a large
+    batch; ``benchmarks/table_writers.py`` builds the models under each choice.)"""
     _compiled: list[_Compiled] = field(init=False, repr=False)
     _source: str = field(init=False, repr=False)
     _rows_for: Callable[..., list[tuple[list[int], list[float], float, float]]] = field(
