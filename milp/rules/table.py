@@ -24,11 +24,14 @@ yet). A :class:`Table` then does three things with its rows:
   hundreds of applications: a piecewise-linear approximation's regions);
 - :meth:`Table.rows_for` writes them for one application as plain lists, by a small Python
   function the table generates from its rows when it is made (:attr:`Table.source` shows
-  it): cheaper than arrays for a handful of rows.
+  it, and a traceback from inside it shows the generated line: the source is registered
+  with :mod:`linecache` as ``<table of rule 1>``): cheaper than arrays for a handful of rows.
 
 Every form of a rule (one application, a batch of them, the regions of a piecewise-linear
 approximation) goes through one of the two, both read off the same rows, so a rule's rows
 are spelled once (the tests check that the two write the same numbers to the last bit).
+Where a rule writes its applications (:func:`milp.rules.common.write`), :meth:`Table.rows_of`
+picks one of the two by their number (:attr:`Table.SMALL_BATCH`).
 
 Moving terms over. A row is stored as ``lower ≤ Σ aⱼ xⱼ ≤ upper``: the slots of the right
 side move to the left with their sign flipped, the constants of both sides go to the bound
@@ -40,9 +43,10 @@ reassociation).
 
 from __future__ import annotations
 
+import linecache
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -55,6 +59,11 @@ _INF = float(np.inf)
 #: What an affine slot is filled with: anything with ``terms`` (column → coefficient) and
 #: ``constant``, such as a :class:`milp.model.LinExpr`.
 LinExprLike = Any
+
+#: One application of a table: anything with ``columns`` (slot name → a column index or a list
+#: of them), ``affine`` (slot name → a :data:`LinExprLike`) and ``constants`` (constant name →
+#: float), such as a :class:`milp.rules.common.Application`.
+ApplicationLike = Any
 
 
 class Expr:
@@ -423,7 +432,18 @@ def _constant_names(e: Expr) -> set[str]:
 
 def _source(compiled_rows: list[_Compiled], rule: str) -> str:
     """The Python function that writes one application's rows as lists (see
-    :meth:`Table.rows_for`), generated from the table."""
+    :meth:`Table.rows_for`), generated from the table: its reads of the slots and constants,
+    then each row's lines in table order."""
+    lines = _preamble_source(compiled_rows, rule)
+    for number, c in enumerate(compiled_rows, start=1):
+        lines += _row_source(number, c)
+    lines.append("    return rows")
+    return "\n".join(lines) + "\n"
+
+
+def _preamble_source(compiled_rows: list[_Compiled], rule: str) -> list[str]:
+    """The function's head: each slot's columns (an affine slot's as two lists) and each
+    constant read into a local once, in name order, and the empty list of rows."""
     slots = {name: kind for c in compiled_rows for kind, name, _ in c.terms_expr}
     exprs = [e for c in compiled_rows for e in [x for *_, x in c.terms_expr]
              + [x for _, x in c.left_expr + c.right_expr]]
@@ -439,46 +459,82 @@ def _source(compiled_rows: list[_Compiled], rule: str) -> str:
             lines.append(f"    col_{name} = columns[{name!r}]")
     lines += [f"    k_{name} = constants[{name!r}]" for name in constants]
     lines.append("    rows = []")
-    for c in compiled_rows:
-        lines.append(f"    # {c.row.text()}")
+    return lines
 
-        def side(parts: list[tuple[str | None, Expr]]) -> str | None:
-            total = None
-            for name, e in parts:
-                term = _python(e) if name is None else f"({_python(e)} * f_{name}.constant)"
-                total = term if total is None else f"({total} + {term})"
-            return total
 
-        left, right = side(c.left_expr), side(c.right_expr)
-        if left is None:
-            bound = "0.0" if right is None else right
-        else:
-            bound = f"(-{left})" if right is None else f"({right} - {left})"
-        lower, upper = {"<=": ("-inf", "bound"), ">=": ("bound", "inf"),
-                        "==": ("bound", "bound")}[c.row.sense]
-        lines.append(f"    bound = {bound}")
-        cols, vals = [], []
-        for t, (kind, name, e) in enumerate(c.terms_expr):
-            lines.append(f"    a{t} = {_python(e)}")
-            if kind == "column":
-                cols.append(f"col_{name}")
-                vals.append(f"a{t}")
-            elif kind == "each":
-                cols.append("each")
-                vals.append(f"a{t}")
-            elif kind == "sum":
-                cols.append(f"*col_{name}")
-                vals.append(f"*([a{t}] * len(col_{name}))")
-            else:
-                cols.append(f"*cols_{name}")
-                vals.append(f"*[a{t} * v for v in vals_{name}]")
-        row = f"([{', '.join(cols)}], [{', '.join(vals)}], {lower}, {upper})"
-        if c.each is None:
-            lines.append(f"    rows.append({row})")
-        else:
-            lines.append(f"    rows += [{row} for each in col_{c.each}]")
-    lines.append("    return rows")
-    return "\n".join(lines) + "\n"
+def _row_source(number: int, c: _Compiled) -> list[str]:
+    """One row's lines: the row as printed, its bound, each term's coefficient ``a<t>``, and
+    the statement that appends the row (once per column of its ``each`` list, if it has one)."""
+    lower, upper = {"<=": ("-inf", "bound"), ">=": ("bound", "inf"),
+                    "==": ("bound", "bound")}[c.row.sense]
+    lines = [f"    # row {number}: {c.row.text()}", f"    bound = {_bound_source(c)}"]
+    cols, vals = [], []
+    for t, (kind, name, e) in enumerate(c.terms_expr):
+        lines.append(f"    a{t} = {_python(e)}")
+        col, val = _TERM_SOURCE[kind]
+        cols.append(col.format(name=name, t=t))
+        vals.append(val.format(name=name, t=t))
+    row = f"([{', '.join(cols)}], [{', '.join(vals)}], {lower}, {upper})"
+    if c.each is None:
+        lines.append(f"    rows.append({row})")
+    else:
+        lines.append(f"    rows += [{row} for each in col_{c.each}]")
+    return lines
+
+
+#: Slot kind → how a term of that kind enters the row's columns and values, for slot
+#: ``{name}`` with coefficient ``a{t}``: one column; the column of the ``each`` loop; every
+#: column of a list with the one coefficient; every term of an affine slot, times its value.
+_TERM_SOURCE = {
+    "column": ("col_{name}", "a{t}"),
+    "each": ("each", "a{t}"),
+    "sum": ("*col_{name}", "*([a{t}] * len(col_{name}))"),
+    "affine": ("*cols_{name}", "*[a{t} * v for v in vals_{name}]"),
+}
+
+
+def _bound_source(c: _Compiled) -> str:
+    """The row's bound as source: right − left, each side the sum of its constants in the
+    order written (no 0 added where a side has none, as :meth:`_Compiled.bound`)."""
+    left, right = _side_source(c.left_expr), _side_source(c.right_expr)
+    if left is None:
+        return "0.0" if right is None else right
+    return f"(-{left})" if right is None else f"({right} - {left})"
+
+
+def _side_source(parts: list[tuple[str | None, Expr]]) -> str | None:
+    """One side's constants as source, summed left to right (an affine slot's constant times
+    its coefficient); None for a side without any."""
+    total = None
+    for name, e in parts:
+        term = _python(e) if name is None else f"({_python(e)} * f_{name}.constant)"
+        total = term if total is None else f"({total} + {term})"
+    return total
+
+
+def _registered(source: str, name: str) -> str:
+    """Enter ``source`` in :mod:`linecache` under ``name`` and return the name: ``name``
+    itself, or ``name`` with ``#2``, ``#3`` … when another table's source holds it (three
+    tables are called "rule 4"). A traceback, pdb and :func:`inspect.getsource` read the
+    generated lines from there. (The entry has no modification time, so
+    :func:`linecache.checkcache` keeps it.)"""
+    filename, number = name, 1
+    while True:
+        entry = (len(source), None, source.splitlines(keepends=True), filename)
+        if linecache.cache.setdefault(filename, entry) == entry:
+            return filename
+        number += 1
+        filename = f"{name[:-1]} #{number}>"
+
+
+def _writer(source: str, name: str) -> Callable[..., list[tuple[list[int], list[float], float,
+                                                             float]]]:
+    """The function ``rows_for`` that ``source`` defines, compiled under a file name of its own
+    (:func:`_registered`), so that an error inside it shows the generated line."""
+    filename = _registered(source, name)
+    namespace: dict[str, Any] = {"inf": _INF}
+    exec(compile(source, filename, "exec"), namespace)
+    return namespace["rows_for"]
 
 
 # ----------------------------------------------------------------------------
@@ -525,6 +581,42 @@ class Block:
         return self.indptr, self.indices, self.data, self.lower, self.upper
 
 
+def _shape(app: ApplicationLike) -> tuple[Any, ...]:
+    """What must agree for applications to share one batch: each list's and each f's length."""
+    return (tuple(len(c) if isinstance(c, list) else -1 for c in app.columns.values()),
+            tuple(len(e.terms) for e in app.affine.values()))
+
+
+def _runs(applications: Sequence[ApplicationLike]) -> list[Sequence[ApplicationLike]]:
+    """The applications cut into runs of one shape, in order."""
+    runs, start = [], 0
+    for i in range(1, len(applications) + 1):
+        if i == len(applications) or _shape(applications[i]) != _shape(applications[start]):
+            runs.append(applications[start:i])
+            start = i
+    return runs
+
+
+def _items(run: Sequence[ApplicationLike]) -> Items:
+    """Applications of one shape as the arrays a table writes from."""
+    k, first = len(run), run[0]
+    items = Items(k)
+    for name, cols in first.columns.items():
+        shape = (k, len(cols)) if isinstance(cols, list) else (k,)
+        items.columns[name] = np.array([a.columns[name] for a in run],
+                                       dtype=np.int64).reshape(shape)
+    for name, e in first.affine.items():
+        t = len(e.terms)
+        exprs = [a.affine[name] for a in run]
+        items.affine[name] = (
+            np.array([list(x.terms) for x in exprs], dtype=np.int64).reshape(k, t),
+            np.array([list(x.terms.values()) for x in exprs], dtype=float).reshape(k, t),
+            np.array([x.constant for x in exprs], dtype=float))
+    for name in first.constants:
+        items.constants[name] = np.array([a.constants[name] for a in run], dtype=float)
+    return items
+
+
 @dataclass
 class Table:
     """A rule: its name, what it states, and its rows as written in the paper's notation.
@@ -538,11 +630,20 @@ class Table:
     rows : list of Row
         The rows, in the order they are written (a row with an ``each`` slot stands for
         one row per column of its list).
+    SMALL_BATCH : int
+        The choice of writer (:meth:`rows_of`): up to this many applications are written
+        one by one from plain numbers (:meth:`rows_for`), more as arrays (:meth:`block`).
     """
 
     rule: str
     meaning: str
     rows: Sequence[Row]
+    SMALL_BATCH: ClassVar[int] = 16
+    """Up to this many applications are written from plain numbers (:meth:`rows_for`), more as
+    arrays (:meth:`block`): the same rows either way, whichever is cheaper to make. (Two
+    writers, not one: arrays cost a setup per batch that a handful of applications does not
+    repay, the generated function a cost per application that arrays share over a large
+    batch; ``benchmarks/table_writers.py`` builds the models under each choice.)"""
     _compiled: list[_Compiled] = field(init=False, repr=False)
     _source: str = field(init=False, repr=False)
     _rows_for: Callable[..., list[tuple[list[int], list[float], float, float]]] = field(
@@ -552,9 +653,7 @@ class Table:
         self.rows = list(self.rows)
         self._compiled = [_Compiled.of(r) for r in self.rows]
         self._source = _source(self._compiled, self.rule)
-        namespace: dict[str, Any] = {"inf": _INF}
-        exec(compile(self._source, f"<table of {self.rule}>", "exec"), namespace)
-        self._rows_for = namespace["rows_for"]
+        self._rows_for = _writer(self._source, f"<table of {self.rule}>")
 
     def forms(self) -> list[str]:
         """Each row in the paper's notation, as the table writes it."""
@@ -562,7 +661,10 @@ class Table:
 
     @property
     def source(self) -> str:
-        """The Python function :meth:`rows_for` runs, generated from the table's rows."""
+        """The Python function :meth:`rows_for` runs, generated from the table's rows (each
+        row's lines under a comment with the row as :meth:`forms` prints it). It is entered in
+        :mod:`linecache` as the file ``<table of RULE>``, so that a traceback or pdb inside it
+        shows its lines."""
         return self._source
 
     def rows_for(self, columns: Mapping[str, Any], affine: Mapping[str, LinExprLike],
@@ -576,6 +678,27 @@ class Table:
         when the table is made (:attr:`source`).
         """
         return self._rows_for(columns, affine, constants)
+
+    def rows_of(self, applications: Sequence[ApplicationLike], then: Sequence[Table] = ()
+                ) -> tuple[tuple[Any, ...], list[int]]:
+        """The rows of the applications, in order, in the form
+        :meth:`milp.model.Model.add_rule_rows` takes, and each application's row count.
+
+        The one place where the writer is chosen: more than :attr:`SMALL_BATCH` applications
+        are written as arrays (:meth:`block`, each run of one shape as one batch), fewer one
+        by one as lists (:meth:`rows_for`). With ``then``, each application's rows are this
+        table's followed by those of each table of ``then`` in turn (as rule 4 writes its
+        tightening rows), written as lists.
+        """
+        if len(applications) > self.SMALL_BATCH and not then:
+            block = concatenate([self.block(_items(run)) for run in _runs(applications)])
+            return block.csr(), block.counts
+        tables = [self, *then]
+        per_app = [[row for t in tables for row in t.rows_for(a.columns, a.affine, a.constants)]
+                   for a in applications]
+        flat = [row for rows in per_app for row in rows]
+        return (([r[0] for r in flat], [r[1] for r in flat], [r[2] for r in flat],
+                 [r[3] for r in flat]), [len(rows) for rows in per_app])
 
     def block(self, items: Items) -> Block:
         """The rows of k applications with the same shape, application by application.
