@@ -16,7 +16,10 @@ fixnet6's arc capacities are a hundred times the flow the network can carry; tig
 root LP bound moves most of the way to the optimum (the figures in benchmarks/README.md).
 
 A ``>=`` side is the ``<=`` side of the negated row; equalities and ranged rows are left
-alone (both sides would have to move together). ``M₋`` is computed over a box the caller
+alone (both sides would have to move together), and so are rows the box satisfies with
+every binary at its worst (redundant rows: no point of the relaxation would change, but the
+box's bounds would become the columns' own, and that alone grew MIPLIB bell5's tree from
+5,379 nodes to more than 80,000). ``M₋`` is computed over a box the caller
 must enforce from then on: the tightened row has the same points as the old one *within
 that box* only, and a box propagated from the rows may owe a bound to the very row being
 tightened (``x <= U`` from the row ``x − M·y <= 0`` and y's bound, say), which the new row
@@ -97,6 +100,9 @@ def tighten_coefficients(
     # The test of the loop below for each binary against its row as it stands, vectorised:
     # only rows where some binary passes it are worked on (most big-M rows are tight).
     total_of_row = np.bincount(row_of, np.where(np.isfinite(most), most, 0.0), A.shape[0])
+    # A row the box satisfies whatever its binaries are is redundant: its tightening would
+    # change no point of the relaxation, only make the box's bounds the columns' own.
+    candidates &= total_of_row > np.where(sign > 0, ru, -rl)
     b_all = np.where(sign > 0, ru, -rl)[row_of]
     rest_all = total_of_row[row_of] - most
     with np.errstate(invalid="ignore"):

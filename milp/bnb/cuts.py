@@ -61,10 +61,14 @@ GOMORY_MIN_GAIN = 1e-6
 #: At most this many c-MIR cuts per round (:mod:`milp.bnb.mir`).
 MIR_PER_ROUND = 300
 #: The first c-MIR round tries this many base rows: a trial; if its cuts do not raise the
-#: root bound (GOMORY_MIN_GAIN), no more are separated and none is kept. (10 rows were too
-#: few for MIPLIB vpm1 once its big-M coefficients were tightened: the trial's cuts did not
-#: move the bound, and the root closed nothing instead of all of its gap.)
-MIR_TRIAL_ROWS = 50
+#: root bound (GOMORY_MIN_GAIN), no more are separated and none is kept.
+MIR_TRIAL_ROWS = 10
+#: When the rounds would end for want of new cuts while the c-MIR trial has found nothing
+#: in its :data:`MIR_TRIAL_ROWS` rows, one more round tries this many. Not from the start:
+#: the rows the first c-MIR cuts come from steer the later rounds' points, and a wide first
+#: trial lowered the bound after cuts of MIPLIB p0548, p0282 and bell5; but without it
+#: vpm1's root closes nothing instead of all of its gap (benchmarks/README.md).
+MIR_WIDE_TRIAL_ROWS = 50
 #: c-MIR separation stops after two rounds that each raised the root bound by less than
 #: this share of what all rounds together raised it (the tail, where each round costs as
 #: much as the first and gains little).
@@ -351,6 +355,7 @@ class _RootCutLoop:
         self.dropped_trial = 0
         self.before_gomory = math.nan  # the root bound before the first GMI cuts
         self.mir_trial = False  # the last round was the first to add c-MIR cuts
+        self.mir_rows = MIR_TRIAL_ROWS  # the base rows of the c-MIR trial
         self.mir_sent = False  # the last round added c-MIR cuts
         self.mir_useless = False  # that round did not move the bound: no c-MIR cut is kept
 
@@ -369,13 +374,13 @@ class _RootCutLoop:
             if self.gomory_sent and stalled:
                 self.gomory = False  # they no longer move the bound
                 if self.trial is not None:
-                    if self._take_back_trial():
+                    if self._take_back_trial() or self._widen_mir_trial():
                         continue
                     break  # the LP is back at its optimum before the trial, nothing is new
             self.trial = None
             if self._finished(r):
                 break
-            if not self._add(self._round_cuts(r, round_no)):
+            if not self._add(self._round_cuts(r, round_no)) and not self._widen_mir_trial():
                 break
 
     def _record(self, r: Any) -> bool:
@@ -426,6 +431,15 @@ class _RootCutLoop:
         self.last, self.x_last = self.history[-1], x_before
         return bool(back)
 
+    def _widen_mir_trial(self) -> bool:
+        """Whether the c-MIR trial, which has found nothing yet, gets one more round over
+        :data:`MIR_WIDE_TRIAL_ROWS` base rows (the rounds would end otherwise)."""
+        if (self.mirs is None or self.mir_rows != MIR_TRIAL_ROWS
+                or any(c.kind == "mir" for c in self.cuts)):
+            return False
+        self.mir_rows = MIR_WIDE_TRIAL_ROWS
+        return True
+
     def _finished(self, r: Any) -> bool:
         """Three rounds gained less than :data:`MIN_PROGRESS`, or the LP point is integral."""
         h = self.history
@@ -460,7 +474,7 @@ class _RootCutLoop:
         if self.mirs is None:
             return []
         first_mir = not any(c.kind == "mir" for c in self.cuts)
-        found = self.mirs.separate(x, MIR_PER_ROUND, MIR_TRIAL_ROWS if first_mir else None)
+        found = self.mirs.separate(x, MIR_PER_ROUND, self.mir_rows if first_mir else None)
         self.mir_trial = first_mir and bool(found)
         self.mir_sent = bool(found)
         return [Cut(*cut, "mir") for cut in found]

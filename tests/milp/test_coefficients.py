@@ -49,12 +49,18 @@ def test_tightened_rows_keep_their_points_in_the_box():
         a2 = A2.toarray()[0]
         if count:
             assert cols.tolist() == np.flatnonzero(a).tolist()
+            # never a row that holds over the whole box (a redundant row is left alone)
+            side = 1.0 if upper_side else -1.0
+            assert (np.maximum(side * a * lo, side * a * hi).sum()
+                    > (b if upper_side else -b))
         for x in itertools.product(*[np.arange(lo[j], hi[j] + 1) for j in range(n)]):
             x = np.array(x)
             before = rl[0] - 1e-9 <= a @ x <= ru[0] + 1e-9
             after = rl2[0] - 1e-9 <= a2 @ x <= ru2[0] + 1e-9
             assert before == after, (a, b, upper_side, a2, rl2, ru2, x)
-    assert moved > 1000  # the rule is at work, not only present
+    # the rule is at work, not only present (608 coefficients move here; 2,032 did before
+    # redundant rows were left alone, most of them on rows no binary could violate)
+    assert moved > 500
 
 
 def test_a_big_m_comes_down_to_the_bound():
@@ -79,6 +85,20 @@ def test_only_rows_with_a_continuous_column_are_tightened_when_the_mask_is_given
     assert every_row > mixed_only == 1
     assert A2.toarray()[0].tolist() == [0.0, 3.0, 9.0, 0.0, 0.0]  # the knapsack as it was
     assert A2.toarray()[1, 4] == pytest.approx(-7.0, abs=1e-4)
+
+
+def test_a_row_the_box_satisfies_is_left_alone():
+    # y + x <= 13 with x in [0, 5]: slack by 7 even at y = 1 (MIPLIB bell5's rows 84 and 85)
+    A = sp.csr_matrix(np.array([[1.0, 1.0]]))
+    _, _, ru, count, cols = tighten_coefficients(
+        A, np.array([-np.inf]), np.array([13.0]), np.zeros(2), np.array([1.0, 5.0]),
+        np.array([True, False]), 1e-6)
+    assert count == 0 and ru[0] == 13.0 and cols.size == 0
+    # at x <= 12.5 the row binds at y = 1 and y's coefficient comes down to 0.5
+    A2, _, ru, count, _ = tighten_coefficients(
+        A, np.array([-np.inf]), np.array([13.0]), np.zeros(2), np.array([1.0, 12.5]),
+        np.array([True, False]), 1e-6)
+    assert count == 1 and A2.toarray()[0, 0] == pytest.approx(0.5, abs=1e-4)
 
 
 def test_the_box_a_tightened_row_relies_on_becomes_the_problems_own():

@@ -51,3 +51,29 @@ def test_easy_instance_is_solved_to_the_known_optimum(miplib3, name):
     assert abs(r.objective - inst.optimum) <= tol, (r.objective, inst.optimum)
     assert r.bound <= inst.optimum + tol  # a valid lower bound (all are minimisations)
     model.check(r.x)
+
+
+#: Root bounds after the cut loop (node limit 1) that a change of the loop once lost:
+#: MIPLIB's name, a bound the root must reach, and what lost it. The optima are 20 and 8,691.
+ROOT_AFTER_CUTS = {
+    # the c-MIR trial over 10 base rows finds nothing: without the wide trial of 50 the loop
+    # ends at the root LP's 16.43
+    "vpm1": 19.99,
+    # a first c-MIR round over 50 base rows steers the later rounds to 8,129
+    "p0548": 8500.0,
+}
+
+
+@pytest.mark.parametrize("name", sorted(ROOT_AFTER_CUTS))
+def test_the_root_cut_loop_reaches_its_bound(miplib3, name):
+    r = solve(read_mps(miplib3.path(name)), node_limit=1, progress_interval=None)
+    assert r.stats["root_bound_after_cuts"] >= ROOT_AFTER_CUTS[name]
+    assert r.stats["root_bound_after_cuts"] <= miplib3.solutions[name].optimum + 1e-6
+
+
+def test_bell5s_redundant_rows_are_not_tightened(miplib3):
+    # rows 84 and 85 hold over the root's box at either value of their binary: tightened,
+    # they changed no relaxation point but made the box's bounds the columns' own, and the
+    # tree grew from 5,379 nodes to more than 80,000
+    r = solve(read_mps(miplib3.path("bell5")), node_limit=1, progress_interval=None)
+    assert r.stats["presolve_coefficients_tightened"] == 0
