@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field, fields
 from pathlib import Path
-from typing import TextIO
+from typing import Any, TextIO
 
 NODE_SELECTIONS = ("best-bound", "depth-first", "hybrid")
 BRANCHINGS = ("most-fractional", "pseudo-cost")
@@ -236,37 +237,65 @@ def default_backend() -> str:
 default_backend()
 
 
-def validate(o: BnbOptions) -> None:
-    """Raise ValueError naming the first option with a bad value."""
+def _seconds_or_none(v: Any) -> bool:
+    """None, or a number of seconds: not negative, not NaN."""
+    return v is None or (v >= 0 and not math.isnan(v))
+
+
+def _count_or_none(v: Any) -> bool:
+    """None, or an integer that is not negative."""
+    return v is None or (isinstance(v, int) and v >= 0)
+
+
+def _non_negative(v: Any) -> bool:
+    """A number that is not negative."""
+    return isinstance(v, (int, float)) and v >= 0
+
+
+def _tolerance(v: Any) -> bool:
+    """A number in [0, 0.5)."""
+    return isinstance(v, (int, float)) and 0 <= v < 0.5
+
+
+def _finite_share_or_none(v: Any) -> bool:
+    """None, or a finite number that is not negative."""
+    return v is None or (math.isfinite(v) and v >= 0)
+
+
+def _positive_or_none(v: Any) -> bool:
+    """None, or a number above 0."""
+    return v is None or v > 0
+
+
+def _checks() -> list[tuple[tuple[str, ...], Callable[[Any], bool], str]]:
+    """Per group of options: the test each value must pass and the message's words if it
+    does not, in the order :func:`validate` applies them."""
     from ..relax import BACKENDS
 
-    def bad(name: str, why: str) -> ValueError:
-        return ValueError(f"BnbOptions.{name} {why}, got {getattr(o, name)!r}")
+    return [
+        (("time_limit",), _seconds_or_none, "must be a non-negative number of seconds or None"),
+        (("node_limit",), _count_or_none, "must be a non-negative integer or None"),
+        (("rel_gap", "abs_gap"), _non_negative, "must be a non-negative number"),
+        (("int_tol", "feas_tol", "obj_tol", "qp_eps"), _tolerance,
+         "must be a number in [0, 0.5)"),
+        (("node_selection",), NODE_SELECTIONS.__contains__,
+         f"must be one of {NODE_SELECTIONS}"),
+        (("branching",), BRANCHINGS.__contains__, f"must be one of {BRANCHINGS}"),
+        (("pool_rel_tol",), _finite_share_or_none, "must be None or a finite number >= 0"),
+        (("backend",), BACKENDS.__contains__, f"must be one of {tuple(sorted(BACKENDS))}"),
+        (("record_tree",), lambda v: isinstance(v, bool), "must be True or False"),
+        (("progress_interval",), _positive_or_none,
+         "must be a positive number of seconds or None"),
+    ]
 
-    if o.time_limit is not None and not (o.time_limit >= 0 and not math.isnan(o.time_limit)):
-        raise bad("time_limit", "must be a non-negative number of seconds or None")
-    if o.node_limit is not None and (not isinstance(o.node_limit, int) or o.node_limit < 0):
-        raise bad("node_limit", "must be a non-negative integer or None")
-    for name in ("rel_gap", "abs_gap"):
-        v = getattr(o, name)
-        if not (isinstance(v, (int, float)) and v >= 0):
-            raise bad(name, "must be a non-negative number")
-    for name in ("int_tol", "feas_tol", "obj_tol", "qp_eps"):
-        v = getattr(o, name)
-        if not (isinstance(v, (int, float)) and 0 <= v < 0.5):
-            raise bad(name, "must be a number in [0, 0.5)")
-    if o.node_selection not in NODE_SELECTIONS:
-        raise bad("node_selection", f"must be one of {NODE_SELECTIONS}")
-    if o.branching not in BRANCHINGS:
-        raise bad("branching", f"must be one of {BRANCHINGS}")
-    if o.pool_rel_tol is not None and not (math.isfinite(o.pool_rel_tol) and o.pool_rel_tol >= 0):
-        raise bad("pool_rel_tol", "must be None or a finite number >= 0")
-    if o.backend not in BACKENDS:
-        raise bad("backend", f"must be one of {tuple(sorted(BACKENDS))}")
-    if not isinstance(o.record_tree, bool):
-        raise bad("record_tree", "must be True or False")
-    if o.progress_interval is not None and not o.progress_interval > 0:
-        raise bad("progress_interval", "must be a positive number of seconds or None")
+
+def validate(o: BnbOptions) -> None:
+    """Raise ValueError naming the first option with a bad value."""
+    for names, ok, why in _checks():
+        for name in names:
+            value = getattr(o, name)
+            if not ok(value):
+                raise ValueError(f"BnbOptions.{name} {why}, got {value!r}")
 
 
 def option_names() -> list[str]:
