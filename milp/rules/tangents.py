@@ -88,34 +88,9 @@ def tangent_breakpoints(
     (breakpoints_x, breakpoints_y) : numpy.ndarray
         n_regions + 1 breakpoints from 0 to x_max and the envelope's value at each.
     """
-    pts = [float(a) for a in np.asarray(points, dtype=float).ravel()]
-    if not pts or len(pts) > n_regions:
-        raise ModelError(f"{len(pts)} tangent points for {n_regions} regions")
-    if not (pts[0] > 0.0 and pts[-1] <= x_max and all(b > a for a, b in zip(pts, pts[1:],
-                                                                             strict=False))):
-        raise ModelError(f"tangent points must increase strictly within (0, x_max = {x_max}]")
-
-    def line(a: float) -> tuple[float, float]:
-        return _line(g, derivative, a)
-
-    def crossing(a: float, b: float) -> float:
-        return _crossing(g, derivative, a, b)
-
-    def gap(c: float, a: float) -> float:
-        s, k = line(a)
-        return float(g(c)) - (s * c + k)
-
-    # The widest gaps first: (−gap, where to add a tangent); the ends count as gaps too.
+    pts = _increasing_points(points, x_max, n_regions)
     while len(pts) < n_regions:
-        candidates = [(gap(0.5 * pts[0], pts[0]), 0.5 * pts[0])]
-        if pts[-1] < x_max:
-            mid = 0.5 * (pts[-1] + x_max)
-            candidates.append((gap(mid, pts[-1]), mid))
-        for a, b in zip(pts, pts[1:], strict=False):
-            c = crossing(a, b)
-            if a < c < b:
-                candidates.append((gap(c, a), c))
-        _, at = max(candidates)
+        at = _widest_gap(pts, x_max, g, derivative)
         if at in pts:
             break
         pts = sorted([*pts, at])
@@ -124,6 +99,41 @@ def tangent_breakpoints(
     xs, slopes, intercepts = envelope_pieces(pts, x_max, g, derivative)
     ys = np.concatenate(([slopes[0] * xs[0] + intercepts[0]], slopes * xs[1:] + intercepts))
     return xs, ys
+
+
+def _increasing_points(points: Sequence[float] | np.ndarray, x_max: float, n_regions: int
+                       ) -> list[float]:
+    """The tangent points as floats, once checked: 1 to ``n_regions`` of them, strictly
+    increasing within (0, x_max]."""
+    pts = [float(a) for a in np.asarray(points, dtype=float).ravel()]
+    if not pts or len(pts) > n_regions:
+        raise ModelError(f"{len(pts)} tangent points for {n_regions} regions")
+    if not (pts[0] > 0.0 and pts[-1] <= x_max and all(b > a for a, b in zip(pts, pts[1:],
+                                                                             strict=False))):
+        raise ModelError(f"tangent points must increase strictly within (0, x_max = {x_max}]")
+    return pts
+
+
+def _widest_gap(pts: list[float], x_max: float, g: Callable[[float], float],
+                derivative: Callable[[float], float]) -> float:
+    """Where the envelope of the tangents at ``pts`` lies furthest below g, among the
+    crossings of neighbouring tangents and the middles of [0, a₁] and of [aₙ, x_max]."""
+
+    def gap(c: float, a: float) -> float:
+        s, k = _line(g, derivative, a)
+        return float(g(c)) - (s * c + k)
+
+    # (gap, where to add a tangent); the ends count as gaps too.
+    candidates = [(gap(0.5 * pts[0], pts[0]), 0.5 * pts[0])]
+    if pts[-1] < x_max:
+        mid = 0.5 * (pts[-1] + x_max)
+        candidates.append((gap(mid, pts[-1]), mid))
+    for a, b in zip(pts, pts[1:], strict=False):
+        c = _crossing(g, derivative, a, b)
+        if a < c < b:
+            candidates.append((gap(c, a), c))
+    _, at = max(candidates)
+    return at
 
 
 def _line(g: Callable[[float], float], derivative: Callable[[float], float], a: float
