@@ -70,6 +70,9 @@ def solver_output_to_stderr() -> Iterator[None]:
 
 # scipy.optimize.milp's integer statuses.
 _OPTIMAL, _LIMIT, _INFEASIBLE, _UNBOUNDED, _OTHER = 0, 1, 2, 3, 4
+#: Ours for each of them (any other is "error").
+_SCIPY_STATUS = {_OPTIMAL: "optimal", _LIMIT: "time_limit", _INFEASIBLE: "infeasible",
+                 _UNBOUNDED: "unbounded"}
 
 
 def solve(
@@ -111,73 +114,96 @@ def solve(
     start = time.perf_counter()
     mf = model.matrix()
     c, c0, _ = mf.minimization()
-    sign = -1.0 if mf.maximize else 1.0
-
-    def run(cost: np.ndarray, limit: float | None):
-        options: dict = {"disp": False, "mip_rel_gap": float(rel_gap)}
-        if limit is not None:
-            options["time_limit"] = max(float(limit), 1e-3)
-        constraints = [LinearConstraint(mf.A, mf.row_lower, mf.row_upper)] if mf.m else []
-        with solver_output_to_stderr():
-            return milp(
-                cost,
-                integrality=mf.integrality,
-                bounds=Bounds(mf.col_lower, mf.col_upper),
-                constraints=constraints,
-                options=options,
-            )
-
-    res = run(c, time_limit)
-    nodes = int(getattr(res, "mip_node_count", 0) or 0)
-    status = {_OPTIMAL: "optimal", _INFEASIBLE: "infeasible", _UNBOUNDED: "unbounded"}.get(
-        res.status
-    )
+    res = _scipy_milp(mf, c, time_limit, rel_gap)
+    nodes = _scipy_nodes(res)
+    status = _SCIPY_STATUS.get(res.status, "error")
     message = str(res.message)
     x = None if res.x is None else np.asarray(res.x, dtype=float)
-    if res.status == _LIMIT:
-        status = "time_limit"
-    elif res.status == _UNBOUNDED or (
+    if res.status == _UNBOUNDED or (
         res.status == _OTHER and "unbounded or infeasible" in message.lower()
     ):
         # An unbounded relaxation says "unbounded or infeasible" only; a
         # feasible point settles it (for rational data, Meyer 1974).
-        left = None if time_limit is None else time_limit - (time.perf_counter() - start)
-        feas = run(np.zeros(mf.n), left)
-        nodes += int(getattr(feas, "mip_node_count", 0) or 0)
-        if feas.status == _OPTIMAL:
-            status, x = "unbounded", np.asarray(feas.x, dtype=float)
-            message += "; a feasible point exists, so the problem is unbounded"
-        elif feas.status == _INFEASIBLE:
-            status, x = "infeasible", None
-            message += "; no feasible point exists"
-        else:
-            status = "time_limit" if feas.status == _LIMIT else "error"
-    elif status is None:
-        status = "error"
-    if status == "unbounded":
-        objective = bound = sign * -math.inf
-    elif status == "infeasible":
-        objective, bound, x = math.nan, sign * math.inf, None
-    else:
-        objective = sign * (float(res.fun) + c0) if x is not None else math.nan
-        dual = getattr(res, "mip_dual_bound", None)
-        bound = sign * (float(dual) + c0) if dual is not None and np.isfinite(dual) else math.nan
+        feas = _scipy_milp(mf, np.zeros(mf.n), _time_left(time_limit, start), rel_gap)
+        nodes += _scipy_nodes(feas)
+        point = np.asarray(feas.x, dtype=float) if feas.status == _OPTIMAL else None
+        status, x, message = _settled_by_feasibility(
+            _SCIPY_STATUS.get(feas.status, "error"), point, x, message)
+    sign = -1.0 if mf.maximize else 1.0
+    x, objective, bound = _objective_and_bound(
+        status, x, res.fun, getattr(res, "mip_dual_bound", None), sign, c0)
     result = SolveResult(
-        status=status,
-        x=x,
-        objective=objective,
-        bound=bound,
-        gap=relative_gap(objective, bound) if x is not None else math.inf,
-        nodes=nodes,
-        lp_solves=0,
-        seconds=time.perf_counter() - start,
-        message=message,
-        solver="oracle",
+        status=status, x=x, objective=objective, bound=bound,
+        gap=relative_gap(objective, bound) if x is not None else math.inf, nodes=nodes,
+        lp_solves=0, seconds=time.perf_counter() - start, message=message, solver="oracle",
         stats={"scipy_status": int(res.status)},
     )
     if check and x is not None:
         model.check(x)
     return result
+
+
+def _scipy_milp(mf: MatrixForm, cost: np.ndarray, limit: float | None, rel_gap: float) -> Any:
+    """One ``scipy.optimize.milp`` solve of the arrays with ``cost`` (minimised), what HiGHS
+    prints on stdout sent to stderr."""
+    options: dict = {"disp": False, "mip_rel_gap": float(rel_gap)}
+    if limit is not None:
+        options["time_limit"] = max(float(limit), 1e-3)
+    constraints = [LinearConstraint(mf.A, mf.row_lower, mf.row_upper)] if mf.m else []
+    with solver_output_to_stderr():
+        return milp(
+            cost,
+            integrality=mf.integrality,
+            bounds=Bounds(mf.col_lower, mf.col_upper),
+            constraints=constraints,
+            options=options,
+        )
+
+
+def _scipy_nodes(res: Any) -> int:
+    """The nodes of a ``scipy.optimize.milp`` answer (0 when it has no count)."""
+    return int(getattr(res, "mip_node_count", 0) or 0)
+
+
+def _time_left(time_limit: float | None, start: float) -> float | None:
+    """The seconds of ``time_limit`` left since ``start`` (``time.perf_counter``)."""
+    return None if time_limit is None else time_limit - (time.perf_counter() - start)
+
+
+def _settled_by_feasibility(
+    verdict: str, point: np.ndarray | None, x: np.ndarray | None, message: str
+) -> tuple[str, np.ndarray | None, str]:
+    """Status, point and message of an "unbounded (or infeasible)" answer once the
+    feasibility solve (objective 0) said ``verdict``, with ``point`` if it found one.
+
+    A feasible point makes the problem unbounded, none makes it infeasible; a feasibility
+    solve that stopped (``time_limit``) or failed leaves the first answer's point ``x``.
+    """
+    if verdict == "optimal":
+        return ("unbounded", point,
+                message + "; a feasible point exists, so the problem is unbounded")
+    if verdict == "infeasible":
+        return "infeasible", None, message + "; no feasible point exists"
+    return ("time_limit" if verdict == "time_limit" else "error"), x, message
+
+
+def _objective_and_bound(
+    status: str, x: np.ndarray | None, value: Any, dual: Any, sign: float, c0: float
+) -> tuple[np.ndarray | None, float, float]:
+    """The point, objective and bound of an answer in the model's own sense.
+
+    ``value`` and ``dual`` are the solver's minimised objective and dual bound without the
+    constant ``c0`` (``value`` is read only when there is a point); ``sign`` is −1 for a
+    maximisation. An unbounded answer has ∓inf for both, an infeasible one no point and a
+    bound of ±inf.
+    """
+    if status == "unbounded":
+        return x, sign * -math.inf, sign * -math.inf
+    if status == "infeasible":
+        return None, math.nan, sign * math.inf
+    objective = sign * (float(value) + c0) if x is not None else math.nan
+    bound = sign * (float(dual) + c0) if dual is not None and np.isfinite(dual) else math.nan
+    return x, objective, bound
 
 
 # -- an independent referee: highspy called directly ----------------------------------
@@ -240,27 +266,12 @@ def solve_highspy(model: Model, *, time_limit: float | None = None) -> SolveResu
     start = time.perf_counter()
     mf = model.matrix()
     c, c0, _ = mf.minimization()
-    sign = -1.0 if mf.maximize else 1.0
     ms = highspy.HighsModelStatus
-
-    def run(cost: np.ndarray, limit: float | None) -> tuple[Any, Any]:
-        with solver_output_to_stderr():
-            h = highspy.Highs()
-            h.setOptionValue("output_flag", False)
-            h.setOptionValue("mip_rel_gap", 0.0)
-            if limit is not None:
-                h.setOptionValue("time_limit", max(float(limit), 1e-3))
-            lp = highspy_lp(mf, cost)
-            if h.passModel(lp) == highspy.HighsStatus.kError:
-                raise SolverError("highspy refused the model (passModel returned an error)")
-            h.run()
-        return h, h.getModelStatus()
-
-    h, status_code = run(c, time_limit)
-    info = h.getInfo()
-    nodes = int(getattr(info, "mip_node_count", 0) or 0)
     names = {ms.kOptimal: "optimal", ms.kInfeasible: "infeasible", ms.kTimeLimit: "time_limit",
              ms.kUnbounded: "unbounded"}
+    h, status_code = _highspy_run(mf, c, time_limit)
+    info = h.getInfo()
+    nodes = int(getattr(info, "mip_node_count", 0) or 0)
     status = names.get(status_code, "error")
     message = f"highspy: {h.modelStatusToString(status_code)}"
     has_point = int(getattr(info, "primal_solution_status", 0) or 0) == 2  # kSolutionStatusFeasible
@@ -268,25 +279,14 @@ def solve_highspy(model: Model, *, time_limit: float | None = None) -> SolveResu
     value = float(info.objective_function_value) if has_point else math.nan
     dual = float(getattr(info, "mip_dual_bound", math.nan))
     if status_code in (ms.kUnbounded, ms.kUnboundedOrInfeasible):
-        left = None if time_limit is None else time_limit - (time.perf_counter() - start)
-        feas, feas_status = run(np.zeros(mf.n), left)
+        feas, feas_status = _highspy_run(mf, np.zeros(mf.n), _time_left(time_limit, start))
         nodes += int(getattr(feas.getInfo(), "mip_node_count", 0) or 0)
-        if feas_status == ms.kOptimal:
-            status = "unbounded"
-            x = np.asarray(feas.getSolution().col_value, dtype=float)
-            message += "; a feasible point exists, so the problem is unbounded"
-        elif feas_status == ms.kInfeasible:
-            status, x = "infeasible", None
-            message += "; no feasible point exists"
-        else:
-            status = "time_limit" if feas_status == ms.kTimeLimit else "error"
-    if status == "unbounded":
-        objective = bound = sign * -math.inf
-    elif status == "infeasible":
-        objective, bound, x = math.nan, sign * math.inf, None
-    else:
-        objective = sign * (value + c0) if x is not None else math.nan
-        bound = sign * (dual + c0) if math.isfinite(dual) else math.nan
+        point = (np.asarray(feas.getSolution().col_value, dtype=float)
+                 if feas_status == ms.kOptimal else None)
+        status, x, message = _settled_by_feasibility(
+            names.get(feas_status, "error"), point, x, message)
+    sign = -1.0 if mf.maximize else 1.0
+    x, objective, bound = _objective_and_bound(status, x, value, dual, sign, c0)
     stats: dict[str, Any] = {}
     if x is not None:
         stats["violations"] = model.violations(x)
@@ -296,6 +296,24 @@ def solve_highspy(model: Model, *, time_limit: float | None = None) -> SolveResu
         lp_solves=0, seconds=time.perf_counter() - start, message=message, solver="highspy",
         stats=stats,
     )
+
+
+def _highspy_run(mf: MatrixForm, cost: np.ndarray, limit: float | None) -> tuple[Any, Any]:
+    """One MIP solve of the arrays with ``cost`` (minimised) by a new ``highspy.Highs``,
+    ``mip_rel_gap = 0``: the object and its model status."""
+    import highspy
+
+    with solver_output_to_stderr():
+        h = highspy.Highs()
+        h.setOptionValue("output_flag", False)
+        h.setOptionValue("mip_rel_gap", 0.0)
+        if limit is not None:
+            h.setOptionValue("time_limit", max(float(limit), 1e-3))
+        lp = highspy_lp(mf, cost)
+        if h.passModel(lp) == highspy.HighsStatus.kError:
+            raise SolverError("highspy refused the model (passModel returned an error)")
+        h.run()
+    return h, h.getModelStatus()
 
 
 # -- settling a disagreement ----------------------------------------------------------------
@@ -393,24 +411,45 @@ def settle(
         Seconds for the referee.
     """
     sense = -1.0 if model.matrix().maximize else 1.0  # a smaller sense·value is better
-
-    def close(a: float, b: float) -> bool:
-        return abs(a - b) <= rel_tol * max(1.0, abs(a), abs(b))
-
-    def same(a: SolveResult, b: SolveResult) -> bool:
-        if a.status != b.status:
-            return False
-        return a.status != "optimal" or close(a.objective, b.objective)
-
     results = list(answers.values())
-    if all(r.status in VERDICTS for r in results) and all(same(results[0], r) for r in results):
+    if all(r.status in VERDICTS for r in results) and all(
+            _same(results[0], r, rel_tol) for r in results):
         return Settlement(True)
     out = Settlement(False)
     out.reasons.append(", ".join(f"{name} {_claim(r)}" for name, r in answers.items()))
     pool = dict(answers)
     if referee and highspy_available() and not model.is_quadratic:
-        out.referee = pool["highspy (referee)"] = solve_highspy(model, time_limit=time_limit)
+        out.referee = pool[_REFEREE] = solve_highspy(model, time_limit=time_limit)
     # 1. every point's own row check; the attainable values of those that pass.
+    valid, refuted = _row_checks(model, pool)
+    # 2. what the checked points refute.
+    refuted.update(_refuted_by_points(pool, valid, refuted, sense, rel_tol))
+    out.reasons.extend(refuted.values())
+    # 3. the referee, if it stands.
+    _judge(out, answers, refuted, rel_tol)
+    return out
+
+
+#: The name of the highspy referee's answer among those :func:`settle` checks.
+_REFEREE = "highspy (referee)"
+
+
+def _close(a: float, b: float, rel_tol: float) -> bool:
+    """Whether two objectives agree to ``rel_tol · max(1, |a|, |b|)``."""
+    return abs(a - b) <= rel_tol * max(1.0, abs(a), abs(b))
+
+
+def _same(a: SolveResult, b: SolveResult, rel_tol: float) -> bool:
+    """Whether two answers give the same verdict (and optimal objectives that agree)."""
+    if a.status != b.status:
+        return False
+    return a.status != "optimal" or _close(a.objective, b.objective, rel_tol)
+
+
+def _row_checks(model: Model, pool: dict[str, SolveResult]
+                ) -> tuple[dict[str, float], dict[str, str]]:
+    """Step 1 of :func:`settle`: the objective of each point that holds every row, and why
+    each "optimal" or "unbounded" answer whose point fails one is wrong."""
     valid: dict[str, float] = {}
     refuted: dict[str, str] = {}
     for name, r in pool.items():
@@ -423,36 +462,48 @@ def settle(
                 refuted[name] = f"{name}'s point violates {what} by {amount:.3g}"
             continue
         valid[name] = model.objective_value(r.x)
-    best_name = min(valid, key=lambda k: sense * valid[k]) if valid else None
-    # 2. what the checked points refute.
+    return valid, refuted
+
+
+def _refuted_by_points(pool: dict[str, SolveResult], valid: dict[str, float],
+                       refuted: dict[str, str], sense: float, rel_tol: float) -> dict[str, str]:
+    """Step 2 of :func:`settle`: the verdicts not yet ``refuted`` that the best checked
+    point refutes (an "infeasible", or an "optimal" it beats), and why."""
+    if not valid:
+        return {}
+    best_name = min(valid, key=lambda k: sense * valid[k])
+    best = valid[best_name]
+    more: dict[str, str] = {}
     for name, r in pool.items():
-        if name in refuted or r.status not in VERDICTS or best_name is None:
+        if name in refuted or r.status not in VERDICTS:
             continue
-        best = valid[best_name]
         if r.status == "infeasible":
-            refuted[name] = f"{best_name}'s point holds every row (objective {best:.10g})"
+            more[name] = f"{best_name}'s point holds every row (objective {best:.10g})"
         elif (r.status == "optimal" and sense * (r.objective - best) > 0
-              and not close(r.objective, best)):
-            refuted[name] = (f"{best_name}'s checked point has objective {best:.10g}, better "
-                             f"than {name}'s optimum {r.objective:.10g}")
-    out.reasons.extend(refuted.values())
-    # 3. the referee, if it stands.
+              and not _close(r.objective, best, rel_tol)):
+            more[name] = (f"{best_name}'s checked point has objective {best:.10g}, better "
+                          f"than {name}'s optimum {r.objective:.10g}")
+    return more
+
+
+def _judge(out: Settlement, answers: dict[str, SolveResult], refuted: dict[str, str],
+           rel_tol: float) -> None:
+    """Step 3 of :func:`settle`: fill ``out``'s right and wrong answers from what the checks
+    refuted and from the referee's verdict, if it stands (one the checks did not refute)."""
     ref = out.referee
-    ref_name = "highspy (referee)"
-    ref_stands = ref is not None and ref.status in VERDICTS and ref_name not in refuted
+    ref_stands = ref is not None and ref.status in VERDICTS and _REFEREE not in refuted
     for name, r in answers.items():
         if name in refuted:
             out.wrong.append(name)
         elif ref_stands and r.status in VERDICTS:
-            (out.right if same(r, ref) else out.wrong).append(name)
+            (out.right if _same(r, ref, rel_tol) else out.wrong).append(name)
     if ref_stands:
         out.reasons.append(f"the referee (highspy, called directly) says {_claim(ref)}")
     elif ref is not None:
-        why = refuted.get(ref_name) or ref.status
+        why = refuted.get(_REFEREE) or ref.status
         out.reasons.append(f"the referee (highspy) settles nothing: {why}")
     if not out.right and out.wrong:
         # Without a referee that stands, an answer the checks do not refute, while they
         # refute the others, is the right one (e.g. the better of two checked optima).
         out.right = [name for name, r in answers.items()
                      if name not in out.wrong and r.status in VERDICTS]
-    return out
