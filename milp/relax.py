@@ -511,56 +511,107 @@ class HighsBackend:
         presolve: bool = True,
         strict: bool = False,
     ) -> LPResult:
-        h = self._h
-        if not presolve or strict:
-            h.clearSolver()  # a cold solve, no presolve
-            h.setOptionValue("presolve", "off")
+        """Solve the LP over the box (see :meth:`LPBackend.solve`), warm from ``warm`` when
+        the box leaves it worth keeping."""
+        cold = not presolve or strict
+        self._set_cold_options(cold, strict)
+        if cold:
             warm = None
-        if strict:
-            h.setOptionValue("primal_feasibility_tolerance", STRICT_PRIMAL_TOLERANCE)
         changed = np.flatnonzero((lower != self._lower) | (upper != self._upper))
+        warm = self._unless_stale(warm, lower, upper)
+        self._send_bounds(changed, lower, upper)
+        want_cost = self._send_cost(cost)
         if warm is not None and warm is not self._current_warm:
-            # Each basic column that this box fixes costs the dual simplex about one pivot
-            # from the warm basis; a node that fixes many (a component chosen, hundreds of
-            # region booleans with it) is solved faster cold, by HiGHS's presolve, which
-            # removes the fixed columns first.
-            fixed = lower == upper
-            stale = int(np.count_nonzero(fixed[warm.basic_columns(self._hs)]))
-            if stale > COLD_START_SHARE * (self.data.n + self.data.m) or (
-                stale >= COLD_START_STALE_MIN
-                and np.count_nonzero(fixed) >= COLD_START_FIXED_SHARE * self.data.n
-            ):
-                h.clearSolver()
-                warm = None
-                self._current_warm = None
+            self._h.setBasis(self._fitted(warm))
+        self._send_time_limit(time_limit)
+        self._h.run()
+        self._unset_cold_options(cold, strict)
+        status, ms, iters = self._decided_status()
+        if status != "optimal":
+            self._current_warm = None
+            if status is None:
+                return LPResult("error", iterations=iters,
+                                message=self._h.modelStatusToString(ms))
+            return LPResult(status, iterations=iters,
+                            ray=self._dual_ray() if status == "infeasible" else None)
+        return self._optimum(want_cost, iters)
+
+    def _set_cold_options(self, cold: bool, strict: bool) -> None:
+        """Before a ``cold`` solve: no basis and no presolve; for a ``strict`` one, the
+        strict primal tolerance too."""
+        if cold:
+            self._h.clearSolver()
+            self._h.setOptionValue("presolve", "off")
+        if strict:
+            self._h.setOptionValue("primal_feasibility_tolerance", STRICT_PRIMAL_TOLERANCE)
+
+    def _unset_cold_options(self, cold: bool, strict: bool) -> None:
+        """After the run: the options :meth:`_set_cold_options` changed set back."""
+        if cold:
+            self._h.setOptionValue("presolve", "choose")
+        if strict:
+            self._h.setOptionValue("primal_feasibility_tolerance", DEFAULT_PRIMAL_TOLERANCE)
+
+    def _unless_stale(self, warm: Any, lower: np.ndarray, upper: np.ndarray) -> Any:
+        """``warm``, or None (and the object's basis cleared) when the box fixes so many of
+        its basic columns that a cold, presolved solve is cheaper (:data:`COLD_START_SHARE`,
+        :data:`COLD_START_STALE_MIN`, :data:`COLD_START_FIXED_SHARE`)."""
+        if warm is None or warm is self._current_warm:
+            return warm
+        # Each basic column that this box fixes costs the dual simplex about one pivot
+        # from the warm basis; a node that fixes many (a component chosen, hundreds of
+        # region booleans with it) is solved faster cold, by HiGHS's presolve, which
+        # removes the fixed columns first.
+        fixed = lower == upper
+        stale = int(np.count_nonzero(fixed[warm.basic_columns(self._hs)]))
+        if stale > COLD_START_SHARE * (self.data.n + self.data.m) or (
+            stale >= COLD_START_STALE_MIN
+            and np.count_nonzero(fixed) >= COLD_START_FIXED_SHARE * self.data.n
+        ):
+            self._h.clearSolver()
+            self._current_warm = None
+            return None
+        return warm
+
+    def _send_bounds(self, changed: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> None:
+        """Send the ``changed`` columns' bounds to HiGHS, and remember them."""
         if changed.size:
-            h.changeColsBounds(
+            self._h.changeColsBounds(
                 int(changed.size), changed.astype(np.int32), lower[changed], upper[changed]
             )
             self._lower[changed] = lower[changed]
             self._upper[changed] = upper[changed]
+
+    def _send_cost(self, cost: np.ndarray | None) -> np.ndarray:
+        """Send the costs of this solve (``cost``, else the data's) where they differ from
+        the object's; return them."""
         want_cost = self.data.cost if cost is None else cost
         if cost is not None or not self._cost_is_data:  # else the object has the model's
             dc = np.flatnonzero(want_cost != self._cost)
             if dc.size:
-                h.changeColsCost(int(dc.size), dc.astype(np.int32), want_cost[dc])
+                self._h.changeColsCost(int(dc.size), dc.astype(np.int32), want_cost[dc])
                 self._cost[dc] = want_cost[dc]
             self._cost_is_data = cost is None
-        if warm is not None and warm is not self._current_warm:
-            h.setBasis(self._fitted(warm))
+        return want_cost
+
+    def _send_time_limit(self, time_limit: float | None) -> None:
+        """Set HiGHS's time limit for this run, if it changed."""
         # HiGHS's time_limit counts the object's whole run time, not this call's.
+        h = self._h
         tl = math.inf if time_limit is None else h.getRunTime() + max(float(time_limit), 1e-3)
         if tl != self._time_limit_set:
             h.setOptionValue("time_limit", tl)
             self._time_limit_set = tl
-        h.run()
-        if not presolve or strict:
-            h.setOptionValue("presolve", "choose")
-        if strict:
-            h.setOptionValue("primal_feasibility_tolerance", DEFAULT_PRIMAL_TOLERANCE)
-        ms = h.getModelStatus()
-        info = h.getInfo()
-        iters = int(info.simplex_iteration_count)
+
+    def _decided_status(self) -> tuple[str | None, Any, int]:
+        """After the run: our status (None if HiGHS could not decide), HiGHS's model status
+        and the simplex iterations, cold re-solves included.
+
+        "Infeasible or unbounded" is decided by a cold primal solve; a status we have no
+        name for by a cold solve, then a cold primal solve without presolve.
+        """
+        ms = self._h.getModelStatus()
+        iters = int(self._h.getInfo().simplex_iteration_count)
         if ms == self._unb_or_inf:
             # Dual simplex may stop at "infeasible or unbounded"; decide with a
             # cold primal solve of the same LP, as scipy's wrapper would.
@@ -577,12 +628,11 @@ class HighsBackend:
                 status = self._status_map.get(ms)
                 if status is not None:
                     break
-        if status != "optimal":
-            self._current_warm = None
-            if status is None:
-                return LPResult("error", iterations=iters, message=h.modelStatusToString(ms))
-            return LPResult(status, iterations=iters,
-                            ray=self._dual_ray() if status == "infeasible" else None)
+        return status, ms, iters
+
+    def _optimum(self, want_cost: np.ndarray, iters: int) -> LPResult:
+        """The optimal solve's result, with a warm token of its basis (held as current)."""
+        h = self._h
         sol = h.getSolution()
         x = np.asarray(sol.col_value, dtype=float)
         ok, basic = h.getBasicVariables()
@@ -597,7 +647,6 @@ class HighsBackend:
             token,
             iters,
         )
-
 
     def _cold_solve(self, strategy: int, presolve: str) -> tuple[Any, int]:
         """Solve the current LP again from no basis with HiGHS's ``simplex_strategy`` and
