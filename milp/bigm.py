@@ -260,19 +260,36 @@ def tighten_big_m(model: Model, *, int_tol: float = 1e-6, feas_tol: float = 1e-6
     """
     mf = model.matrix()
     rows = model.rows()
-    names = mf.col_names
-    index = {n: j for j, n in enumerate(names)}
-    binary = mf.integrality.astype(bool) & (mf.col_lower >= 0) & (mf.col_upper <= 1)
     problem = build_problem(model, int_tol)
-    propagator = Propagator(problem, feas_tol)
-    root = propagator.run(problem.lower, problem.upper)
-    if root.infeasible or root.box is None:
-        start_lo, start_hi = problem.lower, problem.upper
-    else:
-        start_lo, start_hi = root.box
+    probe = _Probes(problem, Propagator(problem, feas_tol))
+    groups, skipped = _applications(rows)
+    reader = _Reader(mf)
+    new_rows: dict[int, tuple[list[int], list[float], float, float]] = {}
+    applications: list[TightenedApplication] = []
+    for stem, idx in groups.items():
+        switch = reader.read(stem, idx, rows[idx[0]].meta, skipped)
+        if switch is None:
+            continue
+        app = TightenedApplication(stem, switch.rule,
+                                   " ∧ ".join(mf.col_names[j] for j in switch.deltas),
+                                   switch.m, switch.M)
+        if switch.rule == "conditional equality":
+            written = _tightened_conditional(switch, app, probe)
+        else:
+            written = _tightened_single(switch, app, probe)
+        for i, row in zip(idx, written, strict=True):
+            new_rows[i] = row
+        applications.append(app)
 
+    form, changed = _rewritten(mf, new_rows)
+    return Tightened(applications, form, changed, dict(skipped))
+
+
+def _applications(rows: Sequence[Any]) -> tuple[dict[str, list[int]], defaultdict[str, int]]:
+    """The rows of each application of a rule of :data:`_TABLES`, by label stem, and how
+    many applications of other rules (counted at their first row) are left as written."""
     groups: dict[str, list[int]] = defaultdict(list)
-    skipped: dict[str, int] = defaultdict(int)
+    skipped: defaultdict[str, int] = defaultdict(int)
     for i, r in enumerate(rows):
         rule = r.meta.get("rule")
         if rule is None or r.meta.get("M") is None:
@@ -283,100 +300,150 @@ def tighten_big_m(model: Model, *, int_tol: float = 1e-6, feas_tol: float = 1e-6
                 skipped[str(rule)] += 1
             continue
         groups[split[0]].append(i)
+    return groups, skipped
 
-    probes: dict[tuple[int, int], tuple[np.ndarray, np.ndarray] | None] = {}
 
-    def probe(j: int, value: int) -> tuple[np.ndarray, np.ndarray] | None:
+class _Probes:
+    """The propagated box of each probe δ_j = value, from the root's propagated box, made
+    once (None when the probe is infeasible)."""
+
+    def __init__(self, problem: Any, propagator: Propagator):
+        self.problem = problem
+        self.propagator = propagator
+        root = propagator.run(problem.lower, problem.upper)
+        if root.infeasible or root.box is None:
+            self.start = (problem.lower, problem.upper)
+        else:
+            self.start = root.box
+        self.boxes: dict[tuple[int, int], tuple[np.ndarray, np.ndarray] | None] = {}
+
+    def __call__(self, j: int, value: int) -> tuple[np.ndarray, np.ndarray] | None:
+        """The box with δ_j fixed to ``value`` and propagated, or None if it is empty."""
         key = (j, value)
-        if key not in probes:
-            lo, hi = problem.lower.copy(), problem.upper.copy()
+        if key not in self.boxes:
+            lo, hi = self.problem.lower.copy(), self.problem.upper.copy()
             lo[j] = hi[j] = float(value)
-            out = propagator.run(lo, hi, start=(start_lo, start_hi))
-            probes[key] = None if out.infeasible or out.box is None else out.box
-        return probes[key]
+            out = self.propagator.run(lo, hi, start=self.start)
+            self.boxes[key] = None if out.infeasible or out.box is None else out.box
+        return self.boxes[key]
 
-    A = mf.A.tocsr()
-    new_rows: dict[int, tuple[list[int], list[float], float, float]] = {}
-    applications: list[TightenedApplication] = []
-    for stem, idx in groups.items():
-        meta = rows[idx[0]].meta
-        rule = meta["rule"]
-        source_cols = {index[n] for n in meta.get("sources", {})}
+
+@dataclass
+class _Switch:
+    """One rule application read back from its rows: what its table needs to write them
+    again."""
+
+    rule: str
+    deltas: list[int]
+    """Its booleans (one, except for the conditional equality)."""
+    z: int | None
+    """Rule 1's product column (None for the other rules)."""
+    f: LinExpr
+    """The affine f(x) it switches (the conditional equality's d(x))."""
+    m: float
+    M: float
+    eps: float
+
+
+class _Reader:
+    """Reads rule applications back from a model's arrays (:meth:`read`)."""
+
+    def __init__(self, mf: MatrixForm):
+        self.mf = mf
+        self.A = mf.A.tocsr()
+        self.index = {n: j for j, n in enumerate(mf.col_names)}
+        self.binary = mf.integrality.astype(bool) & (mf.col_lower >= 0) & (mf.col_upper <= 1)
+
+    def read(self, stem: str, idx: list[int], meta: Mapping[str, Any],
+             skipped: defaultdict[str, int]) -> _Switch | None:
+        """The application whose rows are ``idx`` (``meta``: its first row's), or None,
+        counted in ``skipped``, when its rows do not have the shape its table writes."""
+        A, rule = self.A, meta["rule"]
+        source_cols = {self.index[n] for n in meta.get("sources", {})}
         cols_of = [dict(zip(A.indices[A.indptr[i]:A.indptr[i + 1]].tolist(),
                             A.data[A.indptr[i]:A.indptr[i + 1]].tolist(), strict=True))
                    for i in idx]
         others = set().union(*(set(c) for c in cols_of)) - source_cols
-        deltas = sorted(j for j in others if binary[j])
+        deltas = sorted(j for j in others if self.binary[j])
         if not deltas:  # a δ coefficient of 0 (e.g. rule 19a with m = ε = 0): nothing to do
             skipped[f"{rule} without a δ term"] += 1
-            continue
-        is_conditional = rule == "conditional equality"
-        if (len(deltas) != 1 and not is_conditional) or (
+            return None
+        if (len(deltas) != 1 and rule != "conditional equality") or (
                 rule == "rule 1" and (len(idx) != 4 or len(others) != 2)):
             skipped[rule] += 1
-            continue
-        d = deltas[0]
-        m, M = float(meta["m"]), float(meta["M"])
-        eps = float(meta.get("eps", 0.0))
-        f = switched_function(rule, meta, [(c, float(mf.row_upper[i]))
-                                           for c, i in zip(cols_of, idx, strict=True)], index)
+            return None
+        m, M, eps = float(meta["m"]), float(meta["M"]), float(meta.get("eps", 0.0))
+        f = switched_function(rule, meta, [(c, float(self.mf.row_upper[i]))
+                                           for c, i in zip(cols_of, idx, strict=True)],
+                              self.index)
         if f is None:
             skipped[rule] += 1
-            continue
-        app = TightenedApplication(stem, rule, " ∧ ".join(names[j] for j in deltas), m, M)
-        if is_conditional:
-            # Rows 1-2 bind where some δᵢ = 0 (k = n − Σδᵢ ≥ 1): d's bounds over the boxes
-            # with one δᵢ at 0 each bound d there, and k ≥ 1 keeps d ≤ k·max(0, M₀).
-            boxes = [probe(j, 0) for j in deltas]
-            ranges = [_range(f, *b) for b in boxes if b is not None]
-            if ranges:
-                app.m_off = max(m, min(r[0] for r in ranges))
-                app.M_off = min(M, max(r[1] for r in ranges))
-            app.impossible = [0] if not ranges else []
-            written = conditional.TABLE.rows_for(
-                {"deltas": deltas}, {"d": f},
-                {"n": float(len(deltas)),
-                 "M_plus": max(0.0, M if app.M_off is None else app.M_off),
-                 "m_minus": min(0.0, m if app.m_off is None else app.m_off)})
-            for i, row in zip(idx, written, strict=True):
-                new_rows[i] = row
-            applications.append(app)
-            continue
-        off = probe(d, 0)
-        if off is None:
-            app.impossible.append(0)
-        else:
-            lo0, hi0 = _range(f, *off)
-            app.m_off, app.M_off = max(m, lo0), min(M, hi0)
-        if rule == "rule 1":
-            on = probe(d, 1)
-            if on is None:
-                app.impossible.append(1)
-            else:
-                lo1, hi1 = _range(f, *on)
-                app.m_on, app.M_on = max(m, lo1), min(M, hi1)
-            z = next(j for j in others if j != d)
-            table = rule1.TABLE
-            first = table.rows_for({"z": z, "delta": d}, {"f": f},
-                                   {"m": m if app.m_on is None else app.m_on,
-                                    "M": M if app.M_on is None else app.M_on})
-            second = table.rows_for({"z": z, "delta": d}, {"f": f},
-                                    {"m": m if app.m_off is None else app.m_off,
-                                     "M": M if app.M_off is None else app.M_off})
-            written = first[:2] + second[2:]
-        else:
-            constants = {"m": m, "M": M, "eps": eps}
-            if rule == "rule 19a" and app.m_off is not None:
-                constants["m"] = app.m_off
-            if rule == "rule 19b" and app.M_off is not None:
-                constants["M"] = app.M_off
-            written = _TABLES[rule].rows_for({"delta": d}, {"f": f}, constants)
-        for i, row in zip(idx, written, strict=True):
-            new_rows[i] = row
-        applications.append(app)
+            return None
+        z = next(j for j in others if j != deltas[0]) if rule == "rule 1" else None
+        return _Switch(rule, deltas, z, f, m, M, eps)
 
-    form, changed = _rewritten(mf, new_rows)
-    return Tightened(applications, form, changed, dict(skipped))
+
+def _clipped_range(f: LinExpr, box: tuple[np.ndarray, np.ndarray], m: float, M: float
+                   ) -> tuple[float, float]:
+    """The bounds of f over the box, kept within the written [m, M]."""
+    lo, hi = _range(f, *box)
+    return max(m, lo), min(M, hi)
+
+
+def _or_written(tight: float | None, written: float) -> float:
+    """The tightened constant where one was found, else the one as written."""
+    return written if tight is None else tight
+
+
+def _tightened_conditional(s: _Switch, app: TightenedApplication, probe: _Probes
+                           ) -> list[tuple[list[int], list[float], float, float]]:
+    """Probe each δᵢ = 0 of a conditional equality, record m⁻, M⁺ in ``app`` and return
+    its rows written again with them."""
+    # Rows 1-2 bind where some δᵢ = 0 (k = n − Σδᵢ ≥ 1): d's bounds over the boxes
+    # with one δᵢ at 0 each bound d there, and k ≥ 1 keeps d ≤ k·max(0, M₀).
+    boxes = [probe(j, 0) for j in s.deltas]
+    ranges = [_range(s.f, *b) for b in boxes if b is not None]
+    if ranges:
+        app.m_off = max(s.m, min(r[0] for r in ranges))
+        app.M_off = min(s.M, max(r[1] for r in ranges))
+    app.impossible = [0] if not ranges else []
+    return conditional.TABLE.rows_for(
+        {"deltas": s.deltas}, {"d": s.f},
+        {"n": float(len(s.deltas)),
+         "M_plus": max(0.0, _or_written(app.M_off, s.M)),
+         "m_minus": min(0.0, _or_written(app.m_off, s.m))})
+
+
+def _tightened_single(s: _Switch, app: TightenedApplication, probe: _Probes
+                      ) -> list[tuple[list[int], list[float], float, float]]:
+    """Probe δ = 0 (and for rule 1 δ = 1) of a rule 1, 19a or 19b application, record the
+    bounds of f in ``app`` and return its rows written again with them."""
+    d = s.deltas[0]
+    off = probe(d, 0)
+    if off is None:
+        app.impossible.append(0)
+    else:
+        app.m_off, app.M_off = _clipped_range(s.f, off, s.m, s.M)
+    if s.rule == "rule 1":
+        on = probe(d, 1)
+        if on is None:
+            app.impossible.append(1)
+        else:
+            app.m_on, app.M_on = _clipped_range(s.f, on, s.m, s.M)
+        # Rows 1-2 bind at δ = 1, rows 3-4 at δ = 0.
+        first = rule1.TABLE.rows_for({"z": s.z, "delta": d}, {"f": s.f},
+                                     {"m": _or_written(app.m_on, s.m),
+                                      "M": _or_written(app.M_on, s.M)})
+        second = rule1.TABLE.rows_for({"z": s.z, "delta": d}, {"f": s.f},
+                                      {"m": _or_written(app.m_off, s.m),
+                                       "M": _or_written(app.M_off, s.M)})
+        return first[:2] + second[2:]
+    constants = {"m": s.m, "M": s.M, "eps": s.eps}
+    if s.rule == "rule 19a" and app.m_off is not None:
+        constants["m"] = app.m_off
+    if s.rule == "rule 19b" and app.M_off is not None:
+        constants["M"] = app.M_off
+    return _TABLES[s.rule].rows_for({"delta": d}, {"f": s.f}, constants)
 
 
 def _rewritten(mf: MatrixForm, new_rows: dict[int, tuple[list[int], list[float], float, float]]
