@@ -517,9 +517,8 @@ class HighsBackend:
         self._set_cold_options(cold, strict)
         if cold:
             warm = None
-        changed = np.flatnonzero((lower != self._lower) | (upper != self._upper))
         warm = self._unless_stale(warm, lower, upper)
-        self._send_bounds(changed, lower, upper)
+        self._send_bounds(lower, upper)
         want_cost = self._send_cost(cost)
         if warm is not None and warm is not self._current_warm:
             self._h.setBasis(self._fitted(warm))
@@ -573,8 +572,9 @@ class HighsBackend:
             return None
         return warm
 
-    def _send_bounds(self, changed: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> None:
-        """Send the ``changed`` columns' bounds to HiGHS, and remember them."""
+    def _send_bounds(self, lower: np.ndarray, upper: np.ndarray) -> None:
+        """Send HiGHS the bounds of the columns whose bounds changed, and remember them."""
+        changed = np.flatnonzero((lower != self._lower) | (upper != self._upper))
         if changed.size:
             self._h.changeColsBounds(
                 int(changed.size), changed.astype(np.int32), lower[changed], upper[changed]
