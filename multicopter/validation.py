@@ -673,92 +673,8 @@ def format_validation_tables(tables: ValidationTables | None = None) -> str:
     -------
     str
     """
-    from tabulate import tabulate
-
     t = tables or validation_tables()
-    ds = t.designs
-
-    def block(title: str, headers: list[str], rows: list[list[object]]) -> str:
-        return f"{title}\n{tabulate(rows, headers=headers, floatfmt='.1f')}"
-
-    step = (
-        f"V_i stepped from {t.protocol.from_fraction:g} to {t.protocol.to_fraction:g} x V_hover "
-        f"(hover thrust {t.thrust_basis}); rise time read at {RISE_LEVEL_PERCENT:g} % of the "
-        "thrust change"
-    )
-    parts = [
-        block(
-            "Table 11: measured rise times (ms), as printed",
-            ["design", "T_a", "T_d", "mean"],
-            [[d.design.label, d.accel_ms, d.decel_ms, d.measured_mean_ms] for d in ds],
-        ),
-        block(
-            f"Table 12: simulated rise times (ms). {step}",
-            ["design", "pick", "T paper", "T ours", "ours-paper", "dT paper", "dT ours"],
-            [
-                [
-                    d.design.label,
-                    f"{d.design.propeller}/{d.design.motor}/{d.design.battery}",
-                    d.paper_simulated_ms,
-                    d.simulated_ms,
-                    d.simulated_ms - d.paper_simulated_ms,
-                    d.paper_simulated_diff_ms,
-                    d.simulated_diff_ms,
-                ]
-                for d in ds
-            ],
-        ),
-        block(
-            "Table 13: measured time constants minus the eq. 8 estimate (ms)",
-            [
-                "design",
-                "T paper",
-                "mean T11",
-                "eq.8 T8-10",
-                "eq.8 ours",
-                "eq.8 tangent",
-                "dT paper",
-                "dT ours",
-            ],
-            [
-                [
-                    d.design.label,
-                    d.paper_measured_ms,
-                    d.measured_mean_ms,
-                    d.paper_estimate_ms,
-                    d.estimate_ms,
-                    d.estimate_tangent_ms,
-                    d.paper_measured_diff_ms,
-                    d.measured_diff_ms,
-                ]
-                for d in ds
-            ],
-        ),
-        block(
-            "Table 14: flight times (min), T_e from measured current, T_o from the optimisation",
-            ["design", "T_e paper", "T_o paper", "T_o ours", "(T_e-T_o)/T_e paper %"],
-            [
-                [
-                    d.design.label,
-                    d.paper_flight_estimated_min,
-                    d.paper_flight_optimized_min,
-                    d.flight_optimized_min,
-                    100.0
-                    * (d.paper_flight_estimated_min - d.paper_flight_optimized_min)
-                    / d.paper_flight_estimated_min,
-                ]
-                for d in ds
-            ],
-        ),
-        block(
-            f"Table 14's spread (the paper quotes {PAPER_SPREAD_PERCENT:g} % without a definition)",
-            ["definition", "paper T_o %", "our T_o %"],
-            [
-                [name, value, t.spreads_ours_percent[name]]
-                for name, value in t.spreads_paper_percent.items()
-            ],
-        ),
-    ]
+    parts = [_table11(t), _table12(t), _table13(t), _table14(t), _table14_spread(t)]
     if t.mismatches:
         lines = [
             f"  {m.table}, {m.cell}: printed {m.printed:g}, its inputs give {m.recomputed:g} "
@@ -767,3 +683,98 @@ def format_validation_tables(tables: ValidationTables | None = None) -> str:
         ]
         parts.append("The paper's own arithmetic ('multicopter errata V1'):\n" + "\n".join(lines))
     return "\n\n".join(parts)
+
+
+def _block(title: str, headers: list[str], rows: list[list[object]]) -> str:
+    """One table under its title, numbers to one decimal."""
+    from tabulate import tabulate
+
+    return f"{title}\n{tabulate(rows, headers=headers, floatfmt='.1f')}"
+
+
+def _table11(t: ValidationTables) -> str:
+    """Table 11: the paper's measured rise times."""
+    return _block(
+        "Table 11: measured rise times (ms), as printed",
+        ["design", "T_a", "T_d", "mean"],
+        [[d.design.label, d.accel_ms, d.decel_ms, d.measured_mean_ms] for d in t.designs],
+    )
+
+
+def _table12(t: ValidationTables) -> str:
+    """Table 12: the simulated rise times, the paper's and ours, with the step simulated."""
+    step = (
+        f"V_i stepped from {t.protocol.from_fraction:g} to {t.protocol.to_fraction:g} x V_hover "
+        f"(hover thrust {t.thrust_basis}); rise time read at {RISE_LEVEL_PERCENT:g} % of the "
+        "thrust change"
+    )
+    return _block(
+        f"Table 12: simulated rise times (ms). {step}",
+        ["design", "pick", "T paper", "T ours", "ours-paper", "dT paper", "dT ours"],
+        [
+            [
+                d.design.label,
+                f"{d.design.propeller}/{d.design.motor}/{d.design.battery}",
+                d.paper_simulated_ms,
+                d.simulated_ms,
+                d.simulated_ms - d.paper_simulated_ms,
+                d.paper_simulated_diff_ms,
+                d.simulated_diff_ms,
+            ]
+            for d in t.designs
+        ],
+    )
+
+
+def _table13(t: ValidationTables) -> str:
+    """Table 13: the measured time constants against the eq. 8 estimates."""
+    return _block(
+        "Table 13: measured time constants minus the eq. 8 estimate (ms)",
+        ["design", "T paper", "mean T11", "eq.8 T8-10", "eq.8 ours", "eq.8 tangent", "dT paper",
+         "dT ours"],
+        [
+            [
+                d.design.label,
+                d.paper_measured_ms,
+                d.measured_mean_ms,
+                d.paper_estimate_ms,
+                d.estimate_ms,
+                d.estimate_tangent_ms,
+                d.paper_measured_diff_ms,
+                d.measured_diff_ms,
+            ]
+            for d in t.designs
+        ],
+    )
+
+
+def _table14(t: ValidationTables) -> str:
+    """Table 14: the flight times estimated from the measured current and optimised."""
+    return _block(
+        "Table 14: flight times (min), T_e from measured current, T_o from the optimisation",
+        ["design", "T_e paper", "T_o paper", "T_o ours", "(T_e-T_o)/T_e paper %"],
+        [
+            [
+                d.design.label,
+                d.paper_flight_estimated_min,
+                d.paper_flight_optimized_min,
+                d.flight_optimized_min,
+                100.0
+                * (d.paper_flight_estimated_min - d.paper_flight_optimized_min)
+                / d.paper_flight_estimated_min,
+            ]
+            for d in t.designs
+        ],
+    )
+
+
+def _table14_spread(t: ValidationTables) -> str:
+    """Table 14's spread under each definition, the paper's and ours."""
+    return _block(
+        f"Table 14's spread (the paper quotes {PAPER_SPREAD_PERCENT:g} % without a definition)",
+        ["definition", "paper T_o %", "our T_o %"],
+        [
+            [name, value, t.spreads_ours_percent[name]]
+            for name, value in t.spreads_paper_percent.items()
+        ],
+    )
