@@ -12,6 +12,7 @@ g is convex).
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -328,12 +329,10 @@ def approximation_figure(approx: Approximation) -> Any:
     (markers), log scale.
     """
     try:
-        from matplotlib.collections import LineCollection
         from matplotlib.figure import Figure
     except ModuleNotFoundError:
         raise UserInputError("--plot: drawing needs matplotlib, which is not installed "
                              "(pip install 'multicopter-milp[plot]')") from None
-    import textwrap
 
     a = approx
     fig = Figure(figsize=(13.33, 7.5), layout="constrained")
@@ -344,94 +343,125 @@ def approximation_figure(approx: Approximation) -> Any:
              f"{a.n_actuators}, payload {a.payload_kg:g} kg: {a.n_regions} "
              f"{'regions' if a.kind == 'regions' else 'envelope pieces'}, lines: {a.lines}")
     fig.suptitle(textwrap.fill(title, 150), fontsize=10.5)
-    errors = np.abs(a.design_errors)
     exact = a.exact_at_designs()
-    k = None
-    if errors.size:  # the close-up's design: the worst, or one in the most crowded region
-        k = int(np.argmax(errors) if not exact
-                else np.flatnonzero(a.design_region == np.argmax(a.designs_per_region()) + 1)[0])
-
-    # g over the whole domain, the regions' lines, their boundaries and the designs on g
-    # designs crowded near 0 (a wide catalog's big propellers, at low n²) are drawn on
-    # logarithmic axes, from below the smallest design and the first boundary
-    logarithmic = bool(a.design_x.size) and float(a.design_x.min()) < a.x_max / 20
-    left = (0.5 * min(float(a.design_x.min()), float(a.breakpoints_x[1]))
-            if logarithmic else 0.0)
-    t = np.geomspace(left, a.x_max, 1500) if logarithmic else np.linspace(0.0, a.x_max, 1500)
-    ax_all.plot(t, a.g(t), color="black", lw=1.0, label="g(x)", zorder=3)
-    ends = np.column_stack([np.maximum(a.breakpoints_x[:-1], left), a.breakpoints_x[1:]])
-    segs = np.stack([ends, a.slopes[:, None] * ends + a.intercepts[:, None]], axis=-1)
-    ax_all.add_collection(LineCollection(segs, colors="tab:blue", linewidths=0.6,
-                                         label="the regions' lines", zorder=2))
-    _boundaries(ax_all, a.breakpoints_x[1:-1])
-    ax_all.plot(a.design_x, a.design_g, "o", ms=2.5, mfc="none", color="tab:orange",
-                label="designs (x, g(x))", zorder=4, rasterized=len(a.design_x) > 2000)
-    ax_all.set_xlim(left, a.x_max)
-    if logarithmic:
-        ax_all.set_xscale("log")
-        ax_all.set_yscale("log")
-        ax_all.set_ylim(0.5 * float(a.g(left)), 2.0 * float(a.g(a.x_max)))
-    else:
-        ax_all.set_ylim(min(0.0, float(a.g(0.0))), float(a.g(a.x_max)) * 1.02)
-    ax_all.set_xlabel(f"x [{a.x_unit}]")
-    ax_all.set_ylabel(f"g(x) [{a.g_unit}]")
-    ax_all.grid(True, alpha=0.2)
-    ax_all.legend(fontsize=9, loc="upper left")
-    # close-up: the model's value − g(x) over the regions around one design, where the
-    # lines' arcs (secants above g, tangents below) can be seen
+    k = _close_up_design(a, exact)
+    logarithmic, left = _x_axis(a)
+    _draw_curve(ax_all, a, logarithmic, left)
     if k is not None:
-        r = int(a.design_region[k]) - 1
-        first, last = max(0, r - 2), min(a.n_regions, r + 3)
-        lo, hi = float(a.breakpoints_x[first]), float(a.breakpoints_x[last])
-        t = np.linspace(lo, hi, 3000)
-        i = np.clip(np.searchsorted(a.breakpoints_x, t, side="right"), 1, a.n_regions) - 1
-        ax_zoom.plot(t, a.slopes[i] * t + a.intercepts[i] - a.g(t), color="tab:blue", lw=1.0,
-                     label="line of the region − g(x)")
-        ax_zoom.axhline(0.0, color="black", lw=0.6)
-        _boundaries(ax_zoom, a.breakpoints_x[first + 1:last])
-        near = (a.design_x >= lo) & (a.design_x <= hi)
-        ax_zoom.plot(a.design_x[near], a.design_errors[near], "o", ms=4, mfc="none",
-                     color="tab:red", label="the model's value − g at each design", zorder=4)
-        ax_zoom.set_xlim(lo, hi)
-        ax_zoom.set_xlabel(f"x [{a.x_unit}]")
-        ax_zoom.set_ylabel(f"model − g [{a.g_unit}]")
-        ax_zoom.grid(True, alpha=0.2)
-        which = a.design_label(k)
-        what = ("exact at every design: a design of the region holding the most" if exact
-                else "the largest error at a design")
-        ax_zoom.set_title(textwrap.fill(
-            f"close-up of regions {first + 1}–{last} around {which} at x = "
-            f"{a.design_x[k]:.6g} {a.x_unit}, error {a.design_errors[k]:+.3g} {a.g_unit} "
-            f"({what})", 80), fontsize=9)
-        ax_zoom.legend(fontsize=8.5, loc="best")
-    # errors: each region's as a step over its interval, each design's as a marker
-    positive = a.max_errors[a.max_errors > 0]
-    floor = float(positive.min()) * 0.5 if positive.size else 1e-300
-    ax_err.stairs(np.maximum(a.max_errors, floor),
-                  np.concatenate(([left], a.breakpoints_x[1:])), baseline=None, color="tab:blue",
-                  lw=0.8, zorder=3,
-                  label="max |g − line| over each region")
-    shown = errors > 0
-    note = (f" (exact: round-off, at most {a.largest_relative_design_error():.2g} of g)"
-            if errors.size and exact else "")
-    many = int(shown.sum()) > 2000
-    ax_err.plot(a.design_x[shown], errors[shown], "o", ms=1.2 if many else 2.5, mfc="none",
-                color="tab:red", alpha=0.25 if many else 1.0, zorder=2,
-                label=f"|model − g| at each design{note}", rasterized=many)
-    ax_err.set_yscale("log")
-    ax_err.set_xlim(left, a.x_max)
-    if logarithmic:
-        ax_err.set_xscale("log")
-    ax_err.set_title("error of each region and at each design", fontsize=9)
-    ax_err.set_xlabel(f"x [{a.x_unit}]")
-    ax_err.set_ylabel(f"error [{a.g_unit}]")
-    ax_err.grid(True, alpha=0.2)
-    ax_err.legend(fontsize=8.5, loc="best")
+        _draw_close_up(ax_zoom, a, k, exact)
+    _draw_errors(ax_err, a, exact, logarithmic, left)
     for ax in (ax_all, ax_zoom, ax_err):
         ax.tick_params(labelsize=9)
         ax.xaxis.label.set_size(9.5)
         ax.yaxis.label.set_size(9.5)
     return fig
+
+
+def _close_up_design(a: Approximation, exact: bool) -> int | None:
+    """The design the close-up is drawn around: the worst, or (where every design is exact)
+    the first in the region holding the most designs; None without designs."""
+    if not a.design_errors.size:
+        return None
+    if not exact:
+        return int(np.argmax(np.abs(a.design_errors)))
+    return int(np.flatnonzero(a.design_region == np.argmax(a.designs_per_region()) + 1)[0])
+
+
+def _x_axis(a: Approximation) -> tuple[bool, float]:
+    """Whether x is drawn on a logarithmic axis, and its left end.
+
+    Designs crowded near 0 (a wide catalog's big propellers, at low n²) are drawn on
+    logarithmic axes, from below the smallest design and the first boundary.
+    """
+    logarithmic = bool(a.design_x.size) and float(a.design_x.min()) < a.x_max / 20
+    left = (0.5 * min(float(a.design_x.min()), float(a.breakpoints_x[1]))
+            if logarithmic else 0.0)
+    return logarithmic, left
+
+
+def _draw_curve(ax: Any, a: Approximation, logarithmic: bool, left: float) -> None:
+    """The left panel: g over the whole domain, the regions' lines, their boundaries and the
+    designs on g."""
+    from matplotlib.collections import LineCollection
+
+    t = np.geomspace(left, a.x_max, 1500) if logarithmic else np.linspace(0.0, a.x_max, 1500)
+    ax.plot(t, a.g(t), color="black", lw=1.0, label="g(x)", zorder=3)
+    ends = np.column_stack([np.maximum(a.breakpoints_x[:-1], left), a.breakpoints_x[1:]])
+    segs = np.stack([ends, a.slopes[:, None] * ends + a.intercepts[:, None]], axis=-1)
+    ax.add_collection(LineCollection(segs, colors="tab:blue", linewidths=0.6,
+                                     label="the regions' lines", zorder=2))
+    _boundaries(ax, a.breakpoints_x[1:-1])
+    ax.plot(a.design_x, a.design_g, "o", ms=2.5, mfc="none", color="tab:orange",
+            label="designs (x, g(x))", zorder=4, rasterized=len(a.design_x) > 2000)
+    ax.set_xlim(left, a.x_max)
+    if logarithmic:
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_ylim(0.5 * float(a.g(left)), 2.0 * float(a.g(a.x_max)))
+    else:
+        ax.set_ylim(min(0.0, float(a.g(0.0))), float(a.g(a.x_max)) * 1.02)
+    ax.set_xlabel(f"x [{a.x_unit}]")
+    ax.set_ylabel(f"g(x) [{a.g_unit}]")
+    ax.grid(True, alpha=0.2)
+    ax.legend(fontsize=9, loc="upper left")
+
+
+def _draw_close_up(ax: Any, a: Approximation, k: int, exact: bool) -> None:
+    """The upper right panel: the model's value − g(x) over the regions around design ``k``,
+    where the lines' arcs (secants above g, tangents below) can be seen."""
+    r = int(a.design_region[k]) - 1
+    first, last = max(0, r - 2), min(a.n_regions, r + 3)
+    lo, hi = float(a.breakpoints_x[first]), float(a.breakpoints_x[last])
+    t = np.linspace(lo, hi, 3000)
+    i = np.clip(np.searchsorted(a.breakpoints_x, t, side="right"), 1, a.n_regions) - 1
+    ax.plot(t, a.slopes[i] * t + a.intercepts[i] - a.g(t), color="tab:blue", lw=1.0,
+            label="line of the region − g(x)")
+    ax.axhline(0.0, color="black", lw=0.6)
+    _boundaries(ax, a.breakpoints_x[first + 1:last])
+    near = (a.design_x >= lo) & (a.design_x <= hi)
+    ax.plot(a.design_x[near], a.design_errors[near], "o", ms=4, mfc="none",
+            color="tab:red", label="the model's value − g at each design", zorder=4)
+    ax.set_xlim(lo, hi)
+    ax.set_xlabel(f"x [{a.x_unit}]")
+    ax.set_ylabel(f"model − g [{a.g_unit}]")
+    ax.grid(True, alpha=0.2)
+    which = a.design_label(k)
+    what = ("exact at every design: a design of the region holding the most" if exact
+            else "the largest error at a design")
+    ax.set_title(textwrap.fill(
+        f"close-up of regions {first + 1}–{last} around {which} at x = "
+        f"{a.design_x[k]:.6g} {a.x_unit}, error {a.design_errors[k]:+.3g} {a.g_unit} "
+        f"({what})", 80), fontsize=9)
+    ax.legend(fontsize=8.5, loc="best")
+
+
+def _draw_errors(ax: Any, a: Approximation, exact: bool, logarithmic: bool,
+                 left: float) -> None:
+    """The lower right panel: each region's error as a step over its interval, each design's
+    as a marker, on a logarithmic scale."""
+    errors = np.abs(a.design_errors)
+    positive = a.max_errors[a.max_errors > 0]
+    floor = float(positive.min()) * 0.5 if positive.size else 1e-300
+    ax.stairs(np.maximum(a.max_errors, floor),
+              np.concatenate(([left], a.breakpoints_x[1:])), baseline=None, color="tab:blue",
+              lw=0.8, zorder=3,
+              label="max |g − line| over each region")
+    shown = errors > 0
+    note = (f" (exact: round-off, at most {a.largest_relative_design_error():.2g} of g)"
+            if errors.size and exact else "")
+    many = int(shown.sum()) > 2000
+    ax.plot(a.design_x[shown], errors[shown], "o", ms=1.2 if many else 2.5, mfc="none",
+            color="tab:red", alpha=0.25 if many else 1.0, zorder=2,
+            label=f"|model − g| at each design{note}", rasterized=many)
+    ax.set_yscale("log")
+    ax.set_xlim(left, a.x_max)
+    if logarithmic:
+        ax.set_xscale("log")
+    ax.set_title("error of each region and at each design", fontsize=9)
+    ax.set_xlabel(f"x [{a.x_unit}]")
+    ax.set_ylabel(f"error [{a.g_unit}]")
+    ax.grid(True, alpha=0.2)
+    ax.legend(fontsize=8.5, loc="best")
 
 
 def _boundaries(ax: Any, xs: np.ndarray, most: int = 2000) -> None:

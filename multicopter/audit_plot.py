@@ -8,6 +8,7 @@ in one line, before any model is built, and checks the file can be written.
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 from typing import Any
 
@@ -89,12 +90,30 @@ def pattern_figure(form: Formulation) -> Any:
 
     model, layout, spec = form.model, form.layout, form.spec
     mf = model.matrix()
-    coo = mf.A.tocoo()
     m, n = mf.m, mf.n
     fig = figure_class(figsize=SLIDE_IN, dpi=150)
     FigureCanvasAgg(fig)
-    renderer = fig.canvas.get_renderer()
     ax = fig.add_axes((0.105, 0.08, 0.53, 0.8))
+    _draw_coefficients(ax, mf.A.tocoo(), m, n)
+    labels = _Labels(fig, ax)
+    numbered, narrow_names = _draw_blocks(labels, model, list(layout.blocks.values()), m, n)
+    short_runs = _draw_equation_runs(labels, equation_runs(mf.row_names), m, n)
+    whose = "Table 4's blocks" if layout.name == "paper" else f"the {layout.name} layout's blocks"
+    ax.set_xlabel(f"{n} columns in {whose} (green lines; the numbered ones in the key)",
+                  fontsize=FONT)
+    ax.set_ylabel(f"{m} rows by equation (orange lines; rows of the run in brackets)",
+                  fontsize=FONT, labelpad=78)
+    fig.suptitle(
+        f"Nonzero pattern of A: N_a = {spec.n_actuators}, {layout.name} layout, {m} rows, "
+        f"{n} columns, {mf.A.nnz} nonzeros", fontsize=11, x=0.105, ha="left", y=0.97)
+    fig.text(0.655, 0.88, _key(numbered, narrow_names, short_runs), fontsize=FONT, va="top",
+             ha="left", wrap=False)
+    return fig
+
+
+def _draw_coefficients(ax: Any, coo: Any, m: int, n: int) -> None:
+    """Each nonzero of the m × n matrix ``coo`` as a point: black, red above 1e5, blue
+    below 1e-5."""
     big = np.abs(coo.data) > 1e5
     small = np.abs(coo.data) < 1e-5
     plain = ~(big | small)
@@ -106,25 +125,44 @@ def pattern_figure(form: Formulation) -> Any:
     ax.set_ylim(m - 0.5, -0.5)
     ax.set_xticks([])
     ax.set_yticks([])
-    placed: list[Any] = []
 
-    def put(*args: Any, **kwargs: Any) -> bool:
+
+class _Labels:
+    """The labels of the matrix's axes, each kept only where it covers none placed before."""
+
+    def __init__(self, fig: Any, ax: Any):
+        self.fig, self.ax = fig, ax
+        self.renderer = fig.canvas.get_renderer()
+        self.placed: list[Any] = []
+
+    def put(self, *args: Any, **kwargs: Any) -> bool:
         """A text, kept only where it covers no text placed before and stays on the canvas."""
-        t = ax.text(*args, fontsize=FONT, **kwargs)
-        box = t.get_window_extent(renderer)
-        inside = (box.x0 >= 0 and box.y0 >= 0 and box.x1 <= fig.bbox.width
-                  and box.y1 <= fig.bbox.height)
-        if inside and not any(box.overlaps(b) for b in placed):
-            placed.append(box)
+        t = self.ax.text(*args, fontsize=FONT, **kwargs)
+        box = t.get_window_extent(self.renderer)
+        inside = (box.x0 >= 0 and box.y0 >= 0 and box.x1 <= self.fig.bbox.width
+                  and box.y1 <= self.fig.bbox.height)
+        if inside and not any(box.overlaps(b) for b in self.placed):
+            self.placed.append(box)
             return True
         t.remove()
         return False
 
-    # Table 4 blocks: a line at each start, a number over the wide ones (two rows of numbers
-    # where neighbours crowd), their meaning in the key.
-    blocks = list(layout.blocks.values())
+
+def _draw_blocks(labels: _Labels, model: Any, blocks: list[Any], m: int, n: int
+                 ) -> tuple[list[tuple[int, Any]], list[str]]:
+    """Table 4's blocks: a shade and a line at each start, a number over the wide ones (two
+    rows of numbers where neighbours crowd).
+
+    Returns
+    -------
+    numbered : list of (int, block)
+        The blocks numbered on the plot, with their numbers.
+    narrow_names : list of str
+        The symbols of the others, in column order.
+    """
+    ax = labels.ax
     numbered: list[tuple[int, Any]] = []
-    narrow: list[str] = []
+    narrow: list[Any] = []
     for k, b in enumerate(blocks):
         start = model.index(b.names()[0])
         shade = "0.93" if k % 2 == 0 else "white"
@@ -134,35 +172,33 @@ def pattern_figure(form: Formulation) -> Any:
         start = model.index(b.names()[0])
         number = len(numbered) + 1
         if b.size >= _LABELLED_SHARE * n and any(
-                put(start + b.size / 2, -0.5 - lift * m, str(number), ha="center",
-                    va="bottom") for lift in (0.008, 0.045)):
+                labels.put(start + b.size / 2, -0.5 - lift * m, str(number), ha="center",
+                           va="bottom") for lift in (0.008, 0.045)):
             numbered.append((number, b))
         else:
             narrow.append(b)
-    narrow_names = [b.symbol for b in blocks if b in narrow]
-    # Equation groups: a line between runs, the name beside the tall ones (tallest first).
-    runs = equation_runs(mf.row_names)
+    return numbered, [b.symbol for b in blocks if b in narrow]
+
+
+def _draw_equation_runs(labels: _Labels, runs: list[tuple[str, int, int]], m: int, n: int
+                        ) -> list[str]:
+    """The equation groups: a line between runs, the name beside the tall ones (tallest
+    first); returns the keys of the runs left unnamed, in row order."""
     for _, lo, _hi in runs:
-        ax.axhline(lo - 0.5, color="tab:orange", lw=0.3, zorder=-1)
+        labels.ax.axhline(lo - 0.5, color="tab:orange", lw=0.3, zorder=-1)
     named: set[tuple[str, int]] = set()
     for key, lo, hi in sorted(runs, key=lambda r: r[1] - r[2]):
-        if hi - lo >= _LABELLED_SHARE * m and put(-0.012 * n, (lo + hi) / 2,
-                                                    f"{key} ({hi - lo})", ha="right",
-                                                    va="center"):
+        if hi - lo >= _LABELLED_SHARE * m and labels.put(-0.012 * n, (lo + hi) / 2,
+                                                           f"{key} ({hi - lo})", ha="right",
+                                                           va="center"):
             named.add((key, lo))
-    short_runs = [key for key, lo, _ in runs if (key, lo) not in named]
-    whose = "Table 4's blocks" if layout.name == "paper" else f"the {layout.name} layout's blocks"
-    ax.set_xlabel(f"{n} columns in {whose} (green lines; the numbered ones in the key)",
-                  fontsize=FONT)
-    ax.set_ylabel(f"{m} rows by equation (orange lines; rows of the run in brackets)",
-                  fontsize=FONT, labelpad=78)
-    fig.suptitle(
-        f"Nonzero pattern of A: N_a = {spec.n_actuators}, {layout.name} layout, {m} rows, "
-        f"{n} columns, {mf.A.nnz} nonzeros", fontsize=11, x=0.105, ha="left", y=0.97)
+    return [key for key, lo, _ in runs if (key, lo) not in named]
 
-    # The key, on the right.
-    import textwrap
 
+def _key(numbered: list[tuple[int, Any]], narrow_names: list[str], short_runs: list[str]
+         ) -> str:
+    """The key on the right: the colours, each numbered block, the narrower blocks and the
+    shorter equation runs."""
     key = [textwrap.fill("Coefficients: black |a| in [1e-5, 1e5], red above 1e5, blue below "
                          "1e-5.", 58), "", "Numbered blocks (columns):"]
     for number, b in numbered:
@@ -173,11 +209,11 @@ def pattern_figure(form: Formulation) -> Any:
     if short_runs:
         key += ["", textwrap.fill("Shorter equation runs, in order: " + _compressed(short_runs),
                                   58)]
-    fig.text(0.655, 0.88, "\n".join(key), fontsize=FONT, va="top", ha="left", wrap=False)
-    return fig
+    return "\n".join(key)
 
 
 def _compressed(keys: list[str]) -> str:
+    """The keys joined by commas, each once, in the order of its first run."""
     seen: list[str] = []
     for k in keys:
         if k not in seen:
