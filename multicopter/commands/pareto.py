@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from typing import Any
 
 from tabulate import tabulate
 
@@ -88,62 +89,83 @@ def run(args: argparse.Namespace) -> int:
 def _print_fronts(args: argparse.Namespace, results: Results, actuators: list[int],
                   catalog: Catalog, assumptions: Assumptions, layout: str,
                   limits: DesignLimits | None) -> None:
-    fronts: list = list(results)
-    failed = {na: f for na, f in zip(actuators, fronts, strict=True) if isinstance(f, Failed)}
-    unfinished = {na: f for na, f in zip(actuators, fronts, strict=True)
-                  if isinstance(f, Unfinished)}
-    fronts = [f for f in fronts if isinstance(f, ParetoFront)]
+    """The fronts as JSON or text (and the plot), with the N_a that failed or did not finish."""
+    fronts, failed, unfinished = _sorted_results(results, actuators)
     if args.plot:
         plot_pareto(fronts, args.plot)
     if args.json:
-        out = {
-            "objectives": list(args.objectives),
-            "payload_kg": args.payload,
-            "layout": layout,
-            "solver": args.solver,
-            "limits": limits.to_json() if limits else {},
-            **physics_and_ratings_json(args, catalog, assumptions),
-            "fronts": [f.to_json() for f in fronts],
-            "failed": [{"actuators": na, "status": "error", "message": f.error}
-                       for na, f in failed.items()]
-            + [{"actuators": na, "status": f.reason, "message": "not finished"}
-               for na, f in unfinished.items()],
-            "agrees": all(f.agrees for f in fronts) and not failed and not unfinished,
-        }
-        if args.plot:
-            out["plot"] = args.plot
+        out = _fronts_json(args, fronts, failed, unfinished, catalog, assumptions, layout,
+                           limits)
         print(json.dumps(out, indent=2, allow_nan=False))
         return
-    s1, s2 = OBJECTIVES[args.objectives[0]].display, OBJECTIVES[args.objectives[1]].display
     print("\n".join(physics_and_ratings_lines(args, catalog, assumptions)))
     if limits:
         print("limits: " + "; ".join(limits.describe()))
     for f in fronts:
-        print(f"N_a {f.n_actuators}, payload {f.payload_kg:g} kg: {len(f.points)} non-dominated "
-              f"designs ({f.solves} MILP solves, {f.seconds:.1f} s; "
-              f"{f.exhaustive.admissible:,} admissible designs enumerated)")
-        rows = [[*p.design, s1.of(p.point), s2.of(p.point), len(f.ties_of(p)),
-                 p.certificate.gap if p.certificate else None] for p in f.points]
-        print(tabulate(rows, headers=["propeller", "motor", "battery", s1.label, s2.label,
-                                      "ties", f"gap ({args.objectives[0]})"],
-                       floatfmt=["g", "g", "g", s1.floatfmt, s2.floatfmt, "g", ".1e"],
-                       missingval="-"))
-        if f.points:
-            print("components:")
-            print("\n".join(component_legend(catalog, [p.design for p in f.points])))
-        if f.stopped:
-            print(f"stopped at the time limit after {len(f.points)} of the "
-                  f"{len(f.exact)} non-dominated designs enumeration finds")
-        elif f.agrees:
-            print(f"enumeration: the same {len(f.exact)} non-dominated designs")
-        else:
-            print("enumeration differs (piecewise-linear approximation):")
-            for line in f.differences():
-                print(f"  {line}")
-        print()
+        _print_front(args, f, catalog)
     for na, f in failed.items():
         print(f"N_a {na}: failed: {f.error}")
     for na, f in unfinished.items():
         print(f"N_a {na}: {f.reason}: not finished")
     if args.plot:
         print(f"plot: {args.plot}")
+
+
+def _sorted_results(results: Results, actuators: list[int]
+                    ) -> tuple[list[ParetoFront], dict[int, Failed], dict[int, Unfinished]]:
+    """The fronts found, and the problems that failed or did not finish, by N_a."""
+    found: list = list(results)
+    failed = {na: f for na, f in zip(actuators, found, strict=True) if isinstance(f, Failed)}
+    unfinished = {na: f for na, f in zip(actuators, found, strict=True)
+                  if isinstance(f, Unfinished)}
+    return [f for f in found if isinstance(f, ParetoFront)], failed, unfinished
+
+
+def _fronts_json(args: argparse.Namespace, fronts: list[ParetoFront], failed: dict[int, Failed],
+                 unfinished: dict[int, Unfinished], catalog: Catalog, assumptions: Assumptions,
+                 layout: str, limits: DesignLimits | None) -> dict[str, Any]:
+    """The ``--json`` object."""
+    out = {
+        "objectives": list(args.objectives),
+        "payload_kg": args.payload,
+        "layout": layout,
+        "solver": args.solver,
+        "limits": limits.to_json() if limits else {},
+        **physics_and_ratings_json(args, catalog, assumptions),
+        "fronts": [f.to_json() for f in fronts],
+        "failed": [{"actuators": na, "status": "error", "message": f.error}
+                   for na, f in failed.items()]
+        + [{"actuators": na, "status": f.reason, "message": "not finished"}
+           for na, f in unfinished.items()],
+        "agrees": all(f.agrees for f in fronts) and not failed and not unfinished,
+    }
+    if args.plot:
+        out["plot"] = args.plot
+    return out
+
+
+def _print_front(args: argparse.Namespace, f: ParetoFront, catalog: Catalog) -> None:
+    """One front: its designs, their components and how it compares with enumeration."""
+    s1, s2 = OBJECTIVES[args.objectives[0]].display, OBJECTIVES[args.objectives[1]].display
+    print(f"N_a {f.n_actuators}, payload {f.payload_kg:g} kg: {len(f.points)} non-dominated "
+          f"designs ({f.solves} MILP solves, {f.seconds:.1f} s; "
+          f"{f.exhaustive.admissible:,} admissible designs enumerated)")
+    rows = [[*p.design, s1.of(p.point), s2.of(p.point), len(f.ties_of(p)),
+             p.certificate.gap if p.certificate else None] for p in f.points]
+    print(tabulate(rows, headers=["propeller", "motor", "battery", s1.label, s2.label,
+                                  "ties", f"gap ({args.objectives[0]})"],
+                   floatfmt=["g", "g", "g", s1.floatfmt, s2.floatfmt, "g", ".1e"],
+                   missingval="-"))
+    if f.points:
+        print("components:")
+        print("\n".join(component_legend(catalog, [p.design for p in f.points])))
+    if f.stopped:
+        print(f"stopped at the time limit after {len(f.points)} of the "
+              f"{len(f.exact)} non-dominated designs enumeration finds")
+    elif f.agrees:
+        print(f"enumeration: the same {len(f.exact)} non-dominated designs")
+    else:
+        print("enumeration differs (piecewise-linear approximation):")
+        for line in f.differences():
+            print(f"  {line}")
+    print()
