@@ -304,14 +304,43 @@ def _value(path: Path, k: int, name: str, col: _Column, plausible: Range, text: 
 
 def _read_rows(path: Path, columns: Mapping[str, _Column]) -> list[dict[str, Any]]:
     """Parse and check one CSV file; every value converted, blanks of optional columns None."""
+    _check_present(path)
+    text = _decoded_text(path)
+    _check_separator(path, text.split("\n", 1)[0])
+    header, raw_rows = _csv_rows(path, text)
+    _check_header(path, header, columns)
+    if not raw_rows:
+        raise CatalogError(path, "empty file (a header but no rows)")
+    if len(raw_rows) > MAX_CATALOG_ROWS:
+        raise CatalogError(path, f"{len(raw_rows)} rows, more than the {MAX_CATALOG_ROWS} a "
+                           "catalog file may have (split the catalog)")
+    rows: list[dict[str, Any]] = []
+    seen: dict[int, int] = {}
+    for k, raw in enumerate(raw_rows, start=1):
+        row = _parsed_row(path, k, raw, columns)
+        number = row["number"]
+        if number in seen:
+            raise CatalogError(
+                path, f"duplicate number {number} (also row {seen[number]})", row=k, field="number"
+            )
+        seen[number] = k
+        row["_row"] = k
+        rows.append(row)
+    return rows
+
+
+def _check_present(path: Path) -> None:
+    """The file exists and can be reached."""
     try:
         present = path.is_file()
     except OSError as exc:  # a folder without read (search) permission
         raise CatalogError(path, f"cannot read: {exc.strerror or exc}") from None
     if not present:
         raise CatalogError(path, "file not found")
-    text = _decoded_text(path)
-    _check_separator(path, text.split("\n", 1)[0])
+
+
+def _csv_rows(path: Path, text: str) -> tuple[list[str], list[dict[Any, Any]]]:
+    """The header's column names (stripped) and the rows as csv reads them."""
     reader = csv.DictReader(io.StringIO(text, newline=""), skipinitialspace=True)
     try:
         header = [h.strip() for h in (reader.fieldnames or [])]
@@ -322,6 +351,11 @@ def _read_rows(path: Path, columns: Mapping[str, _Column]) -> list[dict[str, Any
         data_row = reader.line_num - 1  # the header is line 1
         raise CatalogError(path, f"not a CSV file: {exc}", row=data_row if data_row > 0 else None
                            ) from None
+    return header, raw_rows
+
+
+def _check_header(path: Path, header: list[str], columns: Mapping[str, _Column]) -> None:
+    """Every column known, none twice, every required one there."""
     for name in header:
         if name not in columns:
             known = ", ".join(columns)
@@ -332,38 +366,27 @@ def _read_rows(path: Path, columns: Mapping[str, _Column]) -> list[dict[str, Any
     for name, col in columns.items():
         if col.required and name not in header:
             raise CatalogError(path, "required column is missing", field=name)
-    if not raw_rows:
-        raise CatalogError(path, "empty file (a header but no rows)")
-    if len(raw_rows) > MAX_CATALOG_ROWS:
-        raise CatalogError(path, f"{len(raw_rows)} rows, more than the {MAX_CATALOG_ROWS} a "
-                           "catalog file may have (split the catalog)")
-    rows: list[dict[str, Any]] = []
-    seen: dict[int, int] = {}
-    for k, raw in enumerate(raw_rows, start=1):
-        if None in raw:  # csv puts surplus cells under the key None
-            raise CatalogError(path, "more cells than columns in the header", row=k)
-        row: dict[str, Any] = {}
-        for original, cell in raw.items():
-            name = original.strip()
-            col = columns[name]
-            cell = (cell or "").strip()
-            if not cell:
-                if col.required:
-                    raise CatalogError(path, "empty value in a required column", row=k, field=name)
-                row[name] = None
-            elif col.range is None:
-                row[name] = cell
-            else:
-                row[name] = _value(path, k, name, col, col.range, cell)
-        number = row["number"]
-        if number in seen:
-            raise CatalogError(
-                path, f"duplicate number {number} (also row {seen[number]})", row=k, field="number"
-            )
-        seen[number] = k
-        row["_row"] = k
-        rows.append(row)
-    return rows
+
+
+def _parsed_row(path: Path, k: int, raw: dict[Any, Any], columns: Mapping[str, _Column]
+                ) -> dict[str, Any]:
+    """Data row ``k`` with each cell converted: a number, a text, or None for a blank."""
+    if None in raw:  # csv puts surplus cells under the key None
+        raise CatalogError(path, "more cells than columns in the header", row=k)
+    row: dict[str, Any] = {}
+    for original, cell in raw.items():
+        name = original.strip()
+        col = columns[name]
+        cell = (cell or "").strip()
+        if not cell:
+            if col.required:
+                raise CatalogError(path, "empty value in a required column", row=k, field=name)
+            row[name] = None
+        elif col.range is None:
+            row[name] = cell
+        else:
+            row[name] = _value(path, k, name, col, col.range, cell)
+    return row
 
 
 def _opt(row: Mapping[str, Any], name: str, default: float = math.inf) -> float:
