@@ -214,38 +214,58 @@ def _refuse_existing(folder: Path, names: Sequence[str], force: bool) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Write or check a catalog; 2 for a malformed one (one line naming file, row, field)."""
-    if (args.data is not None or args.out is not None) and not args.build_market:
-        raise UserInputError("--data and --out go with --build-market")
-    if (args.size is not None or args.seed is not None) and args.synthetic is None:
-        raise UserInputError("--size and --seed go with --synthetic")
-    if args.force and args.template is None and args.synthetic is None:
-        raise UserInputError("--force goes with --template or --synthetic")
+    _check_flags(args)
     if args.build_market:
-        if args.out is not None:
-            check_output_folder(args.out, "--out")
-        reporter_of(args).phase("building the market catalog from the raw data")
-        build = build_market_catalog(args.data)
-        print("\n".join(build.report()))
-        out = args.out if args.out is not None else reference_dir() / "catalogs" / "market"
-        for path in write_market_catalog(build, out):
-            print(f"wrote {path}")
-        return 0
+        return _build_market(args)
     if args.check is not None:
         catalog = load_catalog(args.check)
         print("\n".join(summary(catalog)))
         print("ok")
         return 0
     if args.template is not None:
-        folder = check_output_folder(args.template, "--template")
-        readme = folder / "README.txt"
-        _refuse_existing(folder, [*CATALOG_FILES, readme.name], args.force)
-        text = TEMPLATE_README.format(
-            max_bytes=MAX_CATALOG_FILE_BYTES, max_rows=MAX_CATALOG_ROWS,
-            mass_range=PROPELLER_COLUMNS["mass_g"].range.describe())
-        for path in write_catalog(template_catalog(), folder, overwrite=args.force,
-                                  extra={readme.name: text}):
-            print(f"wrote {path}")
-        return 0
+        return _write_template(args)
+    return _write_synthetic(args)
+
+
+def _check_flags(args: argparse.Namespace) -> None:
+    """Each option that belongs to one action given only with that action."""
+    if (args.data is not None or args.out is not None) and not args.build_market:
+        raise UserInputError("--data and --out go with --build-market")
+    if (args.size is not None or args.seed is not None) and args.synthetic is None:
+        raise UserInputError("--size and --seed go with --synthetic")
+    if args.force and args.template is None and args.synthetic is None:
+        raise UserInputError("--force goes with --template or --synthetic")
+
+
+def _build_market(args: argparse.Namespace) -> int:
+    """``--build-market``: the market catalog rebuilt from the raw data, and what it kept."""
+    if args.out is not None:
+        check_output_folder(args.out, "--out")
+    reporter_of(args).phase("building the market catalog from the raw data")
+    build = build_market_catalog(args.data)
+    print("\n".join(build.report()))
+    out = args.out if args.out is not None else reference_dir() / "catalogs" / "market"
+    for path in write_market_catalog(build, out):
+        print(f"wrote {path}")
+    return 0
+
+
+def _write_template(args: argparse.Namespace) -> int:
+    """``--template DIR``: the three CSV files with example rows, and the README."""
+    folder = check_output_folder(args.template, "--template")
+    readme = folder / "README.txt"
+    _refuse_existing(folder, [*CATALOG_FILES, readme.name], args.force)
+    text = TEMPLATE_README.format(
+        max_bytes=MAX_CATALOG_FILE_BYTES, max_rows=MAX_CATALOG_ROWS,
+        mass_range=PROPELLER_COLUMNS["mass_g"].range.describe())
+    for path in write_catalog(template_catalog(), folder, overwrite=args.force,
+                              extra={readme.name: text}):
+        print(f"wrote {path}")
+    return 0
+
+
+def _write_synthetic(args: argparse.Namespace) -> int:
+    """``--synthetic DIR``: a seeded synthetic catalog of ``--size`` components."""
     size = SYNTHETIC_SIZE if args.size is None else tuple(args.size)
     seed = 0 if args.seed is None else args.seed
     if any(not 1 <= n <= MAX_CATALOG_ROWS for n in size):
