@@ -215,60 +215,92 @@ def load_assumptions(path: str | Path | None = None) -> Assumptions:
         implement; the message names the file and the entry.
     """
     path = Path(path) if path is not None else reference_path("assumptions.toml")
+    entries = _Entries(path, _flatten(path, _read_toml(path)))
+    entries.check_models()
+    values: dict[str, Any] = {
+        fld: entries.number(name, unit) * scale for fld, (name, unit, scale) in _SCALARS.items()
+    }
+    for fld, name in _INTEGERS.items():
+        values[fld] = entries.positive_integer(name)
+    cp = entries.propeller_cps()
+    _check_signs(path, values)
+    return Assumptions(
+        propeller_cp=MappingProxyType(cp),
+        entries=MappingProxyType(entries.entries),
+        source=str(path),
+        **values,
+    )
+
+
+def _read_toml(path: Path) -> dict[str, Any]:
+    """The file's TOML document."""
     try:
-        doc = tomllib.loads(path.read_text(encoding="utf-8"))
+        return tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise UserInputError(f"{path}: file not found") from None
     except tomllib.TOMLDecodeError as exc:
         raise UserInputError(f"{path}: not valid TOML: {exc}") from None
-    entries = _flatten(path, doc)
 
-    def need(name: str) -> Entry:
-        if name not in entries:
-            raise UserInputError(f"{path}: entry {name!r} is missing")
-        return entries[name]
 
-    def number(name: str, unit: str) -> float:
-        e = need(name)
+class _Entries:
+    """The entries of one file, read by name; each message names the file and the entry."""
+
+    def __init__(self, path: Path, entries: dict[str, Entry]):
+        self.path, self.entries = path, entries
+
+    def need(self, name: str) -> Entry:
+        """The entry ``name``, which must be there."""
+        if name not in self.entries:
+            raise UserInputError(f"{self.path}: entry {name!r} is missing")
+        return self.entries[name]
+
+    def number(self, name: str, unit: str) -> float:
+        """The entry's value, a number given in ``unit``."""
+        e = self.need(name)
         if isinstance(e.value, bool) or not isinstance(e.value, int | float):
-            raise UserInputError(f"{path}: entry {name!r}: value must be a number, got {e.value!r}")
+            raise UserInputError(
+                f"{self.path}: entry {name!r}: value must be a number, got {e.value!r}")
         if e.unit != unit:
-            raise UserInputError(f"{path}: entry {name!r}: unit must be {unit!r}, got {e.unit!r}")
+            raise UserInputError(
+                f"{self.path}: entry {name!r}: unit must be {unit!r}, got {e.unit!r}")
         return float(e.value)
 
-    for name, implemented in IMPLEMENTED_MODELS.items():
-        if need(name).value != implemented:
-            raise UserInputError(
-                f"{path}: entry {name!r}: only {implemented!r} is implemented, "
-                f"got {entries[name].value!r}"
-            )
-
-    values: dict[str, Any] = {
-        fld: number(name, unit) * scale for fld, (name, unit, scale) in _SCALARS.items()
-    }
-    for fld, name in _INTEGERS.items():
-        e = need(name)
+    def positive_integer(self, name: str) -> int:
+        """The entry's value, an integer >= 1."""
+        e = self.need(name)
         if not isinstance(e.value, int) or isinstance(e.value, bool) or e.value < 1:
-            raise UserInputError(f"{path}: entry {name!r}: value must be a positive integer")
-        values[fld] = e.value
-    cp: dict[int, float] = {}
-    for name in entries:
-        if name.startswith("propeller_cp."):
-            key = name.split(".", 1)[1]
-            if not key.isdigit():
-                raise UserInputError(f"{path}: entry {name!r}: propeller number must be an integer")
-            cp[int(key)] = number(name, "1")
+            raise UserInputError(f"{self.path}: entry {name!r}: value must be a positive integer")
+        return e.value
+
+    def check_models(self) -> None:
+        """Each model choice is the one the code implements (:data:`IMPLEMENTED_MODELS`)."""
+        for name, implemented in IMPLEMENTED_MODELS.items():
+            if self.need(name).value != implemented:
+                raise UserInputError(
+                    f"{self.path}: entry {name!r}: only {implemented!r} is implemented, "
+                    f"got {self.entries[name].value!r}"
+                )
+
+    def propeller_cps(self) -> dict[int, float]:
+        """The ``propeller_cp.N`` entries by propeller number N, in the file's order."""
+        cp: dict[int, float] = {}
+        for name in self.entries:
+            if name.startswith("propeller_cp."):
+                key = name.split(".", 1)[1]
+                if not key.isdigit():
+                    raise UserInputError(
+                        f"{self.path}: entry {name!r}: propeller number must be an integer")
+                cp[int(key)] = self.number(name, "1")
+        return cp
+
+
+def _check_signs(path: Path, values: dict[str, Any]) -> None:
+    """The physical constants positive, the frame's mass per length not negative."""
     for fld in ("air_density_kg_m3", "gravity_m_s2", "current_voltage_factor"):
         if values[fld] <= 0:
             raise UserInputError(f"{path}: entry {_SCALARS[fld][0]!r}: value must be positive")
     if values["frame_mass_per_length_kg_m"] < 0:
         raise UserInputError(f"{path}: entry 'frame_mass_per_length': value must be >= 0")
-    return Assumptions(
-        propeller_cp=MappingProxyType(cp),
-        entries=MappingProxyType(entries),
-        source=str(path),
-        **values,
-    )
 
 
 def paper_assumptions() -> Assumptions:
