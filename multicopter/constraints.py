@@ -55,6 +55,7 @@ and propeller speed.
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, fields
 from typing import Any, NamedTuple
 
@@ -113,6 +114,23 @@ def _plausible(value: float | None, field: str, flag: str) -> None:
 def _point(value: str | None, flag: str) -> None:
     if value is not None and value not in OPERATING_POINTS:
         raise UserInputError(f"{flag} {value!r}: choose {' or '.join(OPERATING_POINTS)}")
+
+
+_WORDS: dict[str, Callable[[Any], str]] = {
+    "min_flight_time_min": lambda t: f"flight time ≥ {t:g} min",
+    "max_time_constant_s": lambda tau: f"time constant ≤ {tau * 1e3:g} ms",
+    "motor_current": lambda point: f"motor current ≤ i_max ({point})",
+    "motor_power": lambda point: f"motor power ≤ P_max ({point})",
+    "battery_current": lambda point: f"battery current ≤ B_max ({point})",
+    "min_thrust_to_weight": lambda r: f"thrust-to-weight at full throttle ≥ {r:g}",
+    "max_price_usd": lambda usd: f"price ≤ {usd:g} USD",
+    "max_mass_kg": lambda kg: f"take-off mass ≤ {kg:g} kg",
+    "max_hover_throttle": lambda f: f"hover throttle ≤ {100 * f:g} % of the pack voltage",
+    "cell_range": lambda _: "pack cells within the motor's rated range",
+    "propeller_speed": lambda _: "full-throttle speed ≤ the propeller's max_rpm",
+}
+"""Each limit in the designer's words, given its value (:meth:`DesignLimits.describe`), by the
+name of its field and in the fields' order."""
 
 
 @dataclass(frozen=True)
@@ -184,30 +202,8 @@ class DesignLimits:
 
     def describe(self) -> list[str]:
         """One line per limit that is set, in the designer's words."""
-        out = []
-        if self.min_flight_time_min is not None:
-            out.append(f"flight time ≥ {self.min_flight_time_min:g} min")
-        if self.max_time_constant_s is not None:
-            out.append(f"time constant ≤ {self.max_time_constant_s * 1e3:g} ms")
-        if self.motor_current is not None:
-            out.append(f"motor current ≤ i_max ({self.motor_current})")
-        if self.motor_power is not None:
-            out.append(f"motor power ≤ P_max ({self.motor_power})")
-        if self.battery_current is not None:
-            out.append(f"battery current ≤ B_max ({self.battery_current})")
-        if self.min_thrust_to_weight is not None:
-            out.append(f"thrust-to-weight at full throttle ≥ {self.min_thrust_to_weight:g}")
-        if self.max_price_usd is not None:
-            out.append(f"price ≤ {self.max_price_usd:g} USD")
-        if self.max_mass_kg is not None:
-            out.append(f"take-off mass ≤ {self.max_mass_kg:g} kg")
-        if self.max_hover_throttle is not None:
-            out.append(f"hover throttle ≤ {100 * self.max_hover_throttle:g} % of the pack voltage")
-        if self.cell_range:
-            out.append("pack cells within the motor's rated range")
-        if self.propeller_speed:
-            out.append("full-throttle speed ≤ the propeller's max_rpm")
-        return out
+        return [words(getattr(self, name)) for name, words in _WORDS.items()
+                if getattr(self, name) is not None]
 
     def to_json(self) -> dict[str, Any]:
         """The limits that are set, by field name."""

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -70,47 +70,105 @@ def limit_terms(design: Any, motor: Any, battery: Any,
     """
     if not limits:
         return []
-    out = []
-    if limits.min_flight_time_min is not None:
-        out.append(LimitCheck(LIMIT_LABELS.min_flight_time_min, design.flight_time_min,
-                              limits.min_flight_time_min, upper=False))
-    if limits.max_time_constant_s is not None:
-        out.append(LimitCheck(LIMIT_LABELS.max_time_constant_s, design.time_constant_s,
-                              limits.max_time_constant_s, upper=True))
-    if limits.motor_current is not None:
-        value = design.motor_current_a if limits.motor_current == "hover" else at_full().current_a
-        out.append(LimitCheck(LIMIT_LABELS.motor_current, value, motor.max_current_a, upper=True))
-    if limits.motor_power is not None:
-        value = (design.power_per_propeller_w if limits.motor_power == "hover"
-                 else at_full().electric_power_w)
-        out.append(LimitCheck(LIMIT_LABELS.motor_power, value, motor.max_power_w, upper=True))
-    if limits.battery_current is not None:
-        value = (design.current_a if limits.battery_current == "hover"
-                 else design.n_actuators * at_full().current_a)
-        out.append(LimitCheck(LIMIT_LABELS.battery_current, value, battery.max_current_a,
-                              upper=True))
-    if limits.min_thrust_to_weight is not None:
-        ratio = design.n_actuators * at_full().thrust_n / design.lift_force_n
-        out.append(LimitCheck(LIMIT_LABELS.min_thrust_to_weight, ratio,
-                              limits.min_thrust_to_weight, upper=False))
-    if limits.max_price_usd is not None:
-        out.append(LimitCheck(LIMIT_LABELS.max_price_usd, design.price_usd, limits.max_price_usd,
-                              upper=True))
-    if limits.max_mass_kg is not None:
-        out.append(LimitCheck(LIMIT_LABELS.max_mass_kg, design.total_mass_kg + design.payload_kg,
-                              limits.max_mass_kg, upper=True))
-    if limits.max_hover_throttle is not None:
-        out.append(LimitCheck(LIMIT_LABELS.max_hover_throttle, design.hover_throttle,
-                              limits.max_hover_throttle, upper=True))
-    if limits.cell_range:
-        out.append(LimitCheck(LIMIT_LABELS.cell_range, cells_outside_range(motor, battery), 0.0,
-                              upper=True))
-    if limits.propeller_speed:
-        if propeller is None:
-            raise ValueError("the propeller speed limit needs the propeller record")
-        out.append(LimitCheck(LIMIT_LABELS.propeller_speed, 60.0 * np.asarray(at_full().speed_rps),
-                              _no_limit(propeller.max_rpm), upper=True))
-    return out
+    selected = _Selected(design, motor, battery, at_full, propeller)
+    return [term(selected, getattr(limits, name)) for name, term in _TERMS.items()
+            if getattr(limits, name) is not None]
+
+
+class _Selected(NamedTuple):
+    """What a limit is evaluated on: the design(s), the selected components, and the
+    full-throttle point (computed when first asked for)."""
+
+    design: Any
+    motor: Any
+    battery: Any
+    at_full: Callable[[], physics.FullThrottle]
+    propeller: Any
+
+
+def _min_flight_time(s: _Selected, t_min: float) -> LimitCheck:
+    """The flight time at hover at least ``t_min``."""
+    return LimitCheck(LIMIT_LABELS.min_flight_time_min, s.design.flight_time_min, t_min,
+                      upper=False)
+
+
+def _max_time_constant(s: _Selected, tau: float) -> LimitCheck:
+    """The motor time constant at most ``tau``."""
+    return LimitCheck(LIMIT_LABELS.max_time_constant_s, s.design.time_constant_s, tau,
+                      upper=True)
+
+
+def _motor_current(s: _Selected, point: str) -> LimitCheck:
+    """The motor current at hover or at full throttle within the motor's i_max."""
+    value = s.design.motor_current_a if point == "hover" else s.at_full().current_a
+    return LimitCheck(LIMIT_LABELS.motor_current, value, s.motor.max_current_a, upper=True)
+
+
+def _motor_power(s: _Selected, point: str) -> LimitCheck:
+    """The motor power at hover or at full throttle within the motor's P_max."""
+    value = s.design.power_per_propeller_w if point == "hover" else s.at_full().electric_power_w
+    return LimitCheck(LIMIT_LABELS.motor_power, value, s.motor.max_power_w, upper=True)
+
+
+def _battery_current(s: _Selected, point: str) -> LimitCheck:
+    """The pack current at hover or at full throttle within the pack's B_max."""
+    value = (s.design.current_a if point == "hover"
+             else s.design.n_actuators * s.at_full().current_a)
+    return LimitCheck(LIMIT_LABELS.battery_current, value, s.battery.max_current_a, upper=True)
+
+
+def _min_thrust_to_weight(s: _Selected, ratio: float) -> LimitCheck:
+    """The full-throttle thrust of all actuators at least ``ratio`` times the weight."""
+    value = s.design.n_actuators * s.at_full().thrust_n / s.design.lift_force_n
+    return LimitCheck(LIMIT_LABELS.min_thrust_to_weight, value, ratio, upper=False)
+
+
+def _max_price(s: _Selected, usd: float) -> LimitCheck:
+    """The price at most ``usd``."""
+    return LimitCheck(LIMIT_LABELS.max_price_usd, s.design.price_usd, usd, upper=True)
+
+
+def _max_mass(s: _Selected, kg: float) -> LimitCheck:
+    """The take-off mass, payload included, at most ``kg``."""
+    return LimitCheck(LIMIT_LABELS.max_mass_kg, s.design.total_mass_kg + s.design.payload_kg,
+                      kg, upper=True)
+
+
+def _max_hover_throttle(s: _Selected, share: float) -> LimitCheck:
+    """The hover voltage at most ``share`` of the pack's."""
+    return LimitCheck(LIMIT_LABELS.max_hover_throttle, s.design.hover_throttle, share,
+                      upper=True)
+
+
+def _cell_range(s: _Selected, _on: bool) -> LimitCheck:
+    """The pack's cells within the motor's rated range."""
+    return LimitCheck(LIMIT_LABELS.cell_range, cells_outside_range(s.motor, s.battery), 0.0,
+                      upper=True)
+
+
+def _propeller_speed(s: _Selected, _on: bool) -> LimitCheck:
+    """The full-throttle speed within the propeller's max_rpm."""
+    if s.propeller is None:
+        raise ValueError("the propeller speed limit needs the propeller record")
+    return LimitCheck(LIMIT_LABELS.propeller_speed, 60.0 * np.asarray(s.at_full().speed_rps),
+                      _no_limit(s.propeller.max_rpm), upper=True)
+
+
+_TERMS: dict[str, Callable[[_Selected, Any], LimitCheck]] = {
+    "min_flight_time_min": _min_flight_time,
+    "max_time_constant_s": _max_time_constant,
+    "motor_current": _motor_current,
+    "motor_power": _motor_power,
+    "battery_current": _battery_current,
+    "min_thrust_to_weight": _min_thrust_to_weight,
+    "max_price_usd": _max_price,
+    "max_mass_kg": _max_mass,
+    "max_hover_throttle": _max_hover_throttle,
+    "cell_range": _cell_range,
+    "propeller_speed": _propeller_speed,
+}
+"""Each limit's check, given what it is evaluated on and the limit's value, by the name of
+its :class:`~multicopter.constraints.DesignLimits` field and in the fields' order."""
 
 
 def _no_limit(values: Any) -> Any:

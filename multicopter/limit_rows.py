@@ -45,7 +45,7 @@ term never binds.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -180,36 +180,24 @@ class _LimitRows:
         self.labels: list[str] = []
 
     def write(self) -> list[str]:
-        limits = self.limits
-        if limits.min_flight_time_min is not None:
-            self.min_flight_time(limits.min_flight_time_min)
-        if limits.max_time_constant_s is not None:
-            tau = limits.max_time_constant_s
-            self.row(self.cols.time_constant, "<=", tau * self.cols.time_constant_per_s,
-                     LIMIT_LABELS.max_time_constant_s, f"time constant ≤ {tau * 1e3:g} ms",
-                     " (x16 of eq. 40 ≤ τ_max)")
-        if limits.motor_current is not None:
-            self.motor_current(limits.motor_current)
-        if limits.motor_power is not None:
-            self.motor_power(limits.motor_power)
-        if limits.battery_current is not None:
-            self.battery_current(limits.battery_current)
-        if limits.min_thrust_to_weight is not None:
-            self.thrust_to_weight(limits.min_thrust_to_weight)
-        if limits.max_price_usd is not None:
-            self.row(self.cols.price, "<=", limits.max_price_usd, LIMIT_LABELS.max_price_usd,
-                     f"price ≤ {limits.max_price_usd:g} USD", " (x3 of eq. 18)")
-        if limits.max_mass_kg is not None:
-            mass = limits.max_mass_kg
-            self.row(self.cols.take_off_mass, "<=", mass - self.payload, LIMIT_LABELS.max_mass_kg,
-                     f"take-off mass x1 + m_L ≤ {mass:g} kg", " (x1 of eq. 17, "
-                     f"m_L = {self.payload:g} kg)")
-        if limits.max_hover_throttle is not None:
-            self.hover_throttle(limits.max_hover_throttle)
-        if limits.cell_range:
-            self.cell_range()
-        if limits.propeller_speed:
-            self.propeller_speed()
+        """The rows of each limit that is set, in the order of the limits' fields."""
+        writers: dict[str, Callable[[Any], None]] = {
+            "min_flight_time_min": self.min_flight_time,
+            "max_time_constant_s": self.max_time_constant,
+            "motor_current": self.motor_current,
+            "motor_power": self.motor_power,
+            "battery_current": self.battery_current,
+            "min_thrust_to_weight": self.thrust_to_weight,
+            "max_price_usd": self.max_price,
+            "max_mass_kg": self.max_mass,
+            "max_hover_throttle": self.hover_throttle,
+            "cell_range": lambda _on: self.cell_range(),
+            "propeller_speed": lambda _on: self.propeller_speed(),
+        }
+        for name, write in writers.items():
+            value = getattr(self.limits, name)
+            if value is not None:
+                write(value)
         return self.labels
 
     # -- helpers --
@@ -261,6 +249,23 @@ class _LimitRows:
                  f"{60.0 / t_min:.6g} 1/h (eqs. 72–74), written exactly on the hover n² "
                  "(x22…, eqs. 20–21) as (N_a C_p ρ D⁵)^(2/3) n² ≤ (60 C_b V_b / T_min)^(2/3) "
                  "δ_b, so the n³ approximation of eq. 60 does not enter")
+
+    def max_time_constant(self, tau: float) -> None:
+        """x16 ≤ τ_max: the time constant's column is exact (one constant per triple)."""
+        self.row(self.cols.time_constant, "<=", tau * self.cols.time_constant_per_s,
+                 LIMIT_LABELS.max_time_constant_s, f"time constant ≤ {tau * 1e3:g} ms",
+                 " (x16 of eq. 40 ≤ τ_max)")
+
+    def max_price(self, usd: float) -> None:
+        """x3 ≤ the price limit."""
+        self.row(self.cols.price, "<=", usd, LIMIT_LABELS.max_price_usd,
+                 f"price ≤ {usd:g} USD", " (x3 of eq. 18)")
+
+    def max_mass(self, mass: float) -> None:
+        """x1 ≤ the take-off mass limit less the payload."""
+        self.row(self.cols.take_off_mass, "<=", mass - self.payload, LIMIT_LABELS.max_mass_kg,
+                 f"take-off mass x1 + m_L ≤ {mass:g} kg", " (x1 of eq. 17, "
+                 f"m_L = {self.payload:g} kg)")
 
     def motor_current(self, point: str) -> None:
         _require_some((motor.max_current_a for motor in self.motors), "--motor-current-limit",
