@@ -343,24 +343,8 @@ def _solve_matrix(catalog: Catalog, assumptions: Assumptions, spec: Spec, solver
     if solver == "bnb" and find_ties:
         # Ties in the same tree: a solution pool keeps every integer point near the optimum.
         options = {"pool_rel_tol": POOL_REL_TOL, **options}
-    res = _solve_model(form, solver, options)
-    results = [res]
-    refinements = 0
-    bound = _proven_bound(res)
-    while (res.x is not None and not _pick_is_exact(form, res, catalog, assumptions, spec)
-           and form.refine(res.x)):
-        # The pick's exact objective or feasibility differs from the MILP's (a capped tangent
-        # set missed its n²): solve again with its tangent. Every model of the loop is a
-        # relaxation, so each bound holds, and a solve stopped without a point keeps the pick.
-        again = _solve_model(form, solver, options)
-        results.append(again)
-        refinements += 1
-        bound = max(bound, _proven_bound(again))
-        if again.x is None:
-            res.status = again.status if again.status != "optimal" else res.status
-            break
-        res = again
-    res.bound = bound
+    res, results, refinements = _solve_refined(form, solver, options, catalog, assumptions,
+                                               spec)
     if res.x is None:
         return DesignResult(spec, solver, res.status, None, res.objective, None,
                             nodes=sum(r.nodes for r in results),
@@ -371,38 +355,103 @@ def _solve_matrix(catalog: Catalog, assumptions: Assumptions, spec: Spec, solver
     # (the tree's bound says how far from the exact optimum it can be); no tie search.
     found = form.design_of(res.x)
     values = {f"x{k}": form.si(f"x{k}", form.value(res.x, f"x{k}")) for k in range(1, 22)}
-    candidates: list[tuple[int, int, int]] = [found]
-    if res.status != "optimal":
-        pass
-    elif find_ties and "pool" in res.stats:
-        candidates += _ties_from_pool(form, res, found)
-    elif find_ties:
-        tied = found
-        while True:
-            form.exclude(tied, label=f"nogood{len(candidates)}")
-            again = _solve_model(form, solver, options)
-            results.append(again)
-            if again.status != "optimal" or not _same(again.objective, res.objective):
-                break
-            tied = form.design_of(again.x)
-            candidates.append(tied)
-    points = {d: evaluate(catalog, assumptions, *d, spec.n_actuators, spec.payload_kg)
-              for d in candidates}
-    # Among the MILP's tied optima, the exact physics decides; exact ties are reported once.
-    unit = OBJECTIVES[spec.objective].model_units
-    exact = {d: objective(spec.objective).value(pt) * unit for d, pt in points.items()}
-    best_value = min(exact.values())
-    tied = [d for d, v in exact.items() if _exact_tie(v, best_value)]
-    design = reported_among_ties(tied)
-    certificate = _certificate(form, res, exact[design], catalog, assumptions, spec, solver,
-                               options)
+    ties, tie_results = _milp_ties(form, res, found, solver, options, find_ties)
+    results += tie_results
+    design, tied, point, value = _exact_among(
+        [found, *ties], catalog, assumptions, spec)
+    certificate = _certificate(form, res, value, catalog, assumptions, spec, solver, options)
     return DesignResult(
-        spec, solver, res.status, design, res.objective, points[design],
+        spec, solver, res.status, design, res.objective, point,
         sorted(d for d in tied if d != design),
         nodes=sum(r.nodes for r in results), seconds=time.perf_counter() - start,
         milp_values=values, results=results, certificate=certificate,
         refinements=refinements, tree=res.tree, message=_stopped(res),
     )
+
+
+def _solve_refined(form: Formulation, solver: str, options: dict[str, Any], catalog: Catalog,
+                   assumptions: Assumptions, spec: Spec
+                   ) -> tuple[SolveResult, list[SolveResult], int]:
+    """The MILP solved, and solved again with the pick's tangent while the pick's exact
+    objective or feasibility differs from the MILP's (a capped tangent set missed its n²).
+
+    Returns
+    -------
+    res : SolveResult
+        The last solve with a point (or the first without one), its bound the best any solve
+        of the loop proved.
+    results : list of SolveResult
+        Every solve, in order.
+    refinements : int
+        How many times the model was refined.
+    """
+    res = _solve_model(form, solver, options)
+    results = [res]
+    refinements = 0
+    bound = _proven_bound(res)
+    while (res.x is not None and not _pick_is_exact(form, res, catalog, assumptions, spec)
+           and form.refine(res.x)):
+        # Every model of the loop is a relaxation, so each bound holds, and a solve stopped
+        # without a point keeps the pick.
+        again = _solve_model(form, solver, options)
+        results.append(again)
+        refinements += 1
+        bound = max(bound, _proven_bound(again))
+        if again.x is None:
+            res.status = again.status if again.status != "optimal" else res.status
+            break
+        res = again
+    res.bound = bound
+    return res, results, refinements
+
+
+def _milp_ties(form: Formulation, res: SolveResult, found: tuple[int, int, int], solver: str,
+               options: dict[str, Any], find_ties: bool
+               ) -> tuple[list[tuple[int, int, int]], list[SolveResult]]:
+    """The other triples at the MILP's optimum, and the solves that found them: from the
+    branch-and-bound's pool, or by a no-good cut per triple found and a solve again until the
+    optimum changes. None unless ties are asked for and the solve proved its optimum."""
+    if res.status != "optimal" or not find_ties:
+        return [], []
+    if "pool" in res.stats:
+        return _ties_from_pool(form, res, found), []
+    ties: list[tuple[int, int, int]] = []
+    results: list[SolveResult] = []
+    tied = found
+    while True:
+        form.exclude(tied, label=f"nogood{len(ties) + 1}")
+        again = _solve_model(form, solver, options)
+        results.append(again)
+        if again.status != "optimal" or not _same(again.objective, res.objective):
+            return ties, results
+        tied = form.design_of(again.x)
+        ties.append(tied)
+
+
+def _exact_among(candidates: list[tuple[int, int, int]], catalog: Catalog,
+                 assumptions: Assumptions, spec: Spec
+                 ) -> tuple[tuple[int, int, int], list[tuple[int, int, int]], DesignPoint, float]:
+    """Among the MILP's tied optima, the exact physics decides; exact ties are reported once.
+
+    Returns
+    -------
+    design, tied, point, value
+        The design reported, every candidate that ties with it exactly (itself included), its
+        exact point and objective (in the model's units).
+    """
+    points = {d: _point_of(spec, catalog, assumptions, d) for d in candidates}
+    unit = OBJECTIVES[spec.objective].model_units
+    exact = {d: objective(spec.objective).value(pt) * unit for d, pt in points.items()}
+    best_value = min(exact.values())
+    tied = [d for d, v in exact.items() if _exact_tie(v, best_value)]
+    design = reported_among_ties(tied)
+    return design, tied, points[design], exact[design]
+
+
+def _point_of(spec: Spec, catalog: Catalog, assumptions: Assumptions,
+              design: tuple[int, int, int]) -> DesignPoint:
+    """A design of the spec's problem under the exact physics."""
+    return evaluate(catalog, assumptions, *design, spec.n_actuators, spec.payload_kg)
 
 
 MAX_RESOLVABLE_COEFFICIENT = 1e12
@@ -559,28 +608,11 @@ def checked_against(res: DesignResult, exact: ExhaustiveAnswer, catalog: Catalog
     how = f"exhaustive evaluation of {exact.evaluated:,} designs"
     notes = [res.message] if res.message else []
     if res.design is None:
-        res.infeasible_proven = exact.optimum is None
-        if exact.optimum is not None:
-            notes.append(f"the {spec.layout} layout's MILP ({res.status}) found no design, but "
-                         f"exhaustive evaluation finds {exact.admissible:,} admissible, the best "
-                         f"{exact.optimum} at {exact.value:.6g} "
-                         f"{OBJECTIVES[spec.objective].unit} (--solver enumerate)")
-        res.message = "; ".join(notes)
-        return res
-    def point_of(design: tuple[int, int, int]) -> DesignPoint:
-        return evaluate(catalog, assumptions, *design, spec.n_actuators, spec.payload_kg)
-
-    point = res.point if res.point is not None else point_of(res.design)
+        return _checked_without_design(res, exact, notes)
+    point = (res.point if res.point is not None
+             else _point_of(spec, catalog, assumptions, res.design))
     value = objective(spec.objective).value(point) * unit
-    milp = res.certificate
-    milp_bound = milp.bound if milp is not None else None
-    valid = None
-    if milp_bound is not None and exact.optimum is not None:
-        valid = bool(milp_bound <= exact.value + TIE_RELATIVE_TOLERANCE * abs(exact.value))
-        if not valid:
-            notes.append(f"the MILP's bound {milp_bound:.6g} is above the exact optimum "
-                         f"{exact.value:.6g}: the {spec.layout} layout is not exact on this "
-                         "catalog (its bound is not used)")
+    milp_bound, valid = _checked_milp_bound(res, exact, notes)
     broken = _broken_checks(point, catalog, assumptions, spec)
     if broken or exact.optimum is None:
         notes.append(f"the MILP's pick {res.design} breaks {', '.join(broken) or 'a check'} "
@@ -591,19 +623,7 @@ def checked_against(res: DesignResult, exact: ExhaustiveAnswer, catalog: Catalog
         res.message = "; ".join(notes)
         return res
     if _same(value, exact.value):
-        # The MILP's pick ties with the exact optimum to the MILP's own tolerance: among such
-        # ties the exact physics decides, as it does among the MILP's tied candidates.
-        if not _exact_tie(value, exact.value):
-            notes.append(f"the MILP's pick {res.design} is within its tolerance "
-                         f"({_gap(value, exact.value):.1e} relative) of the exact optimum "
-                         f"{exact.optimum}, which is reported")
-        tied = [exact.optimum, *exact.ties]
-        design = reported_among_ties(tied)
-        if design != res.design:
-            res.design = design
-            res.point = point_of(design)
-            value = objective(spec.objective).value(res.point) * unit
-        res.ties = sorted(d for d in tied if d != design)
+        value = _reported_exact_tie(res, exact, value, notes, catalog, assumptions)
     res.certificate = Certificate.of(value, exact.value, how, milp_bound=milp_bound,
                                      milp_bound_valid=valid)
     if not _exact_tie(value, exact.value):
@@ -613,6 +633,57 @@ def checked_against(res: DesignResult, exact: ExhaustiveAnswer, catalog: Catalog
                      f"{spec.layout} layout's answer is not the exact optimum on this catalog")
     res.message = "; ".join(notes)
     return res
+
+
+def _checked_without_design(res: DesignResult, exact: ExhaustiveAnswer,
+                            notes: list[str]) -> DesignResult:
+    """A MILP answer without a design: infeasibility proven when enumeration finds none too,
+    else the designs the MILP missed said in the message."""
+    spec = res.spec
+    res.infeasible_proven = exact.optimum is None
+    if exact.optimum is not None:
+        notes.append(f"the {spec.layout} layout's MILP ({res.status}) found no design, but "
+                     f"exhaustive evaluation finds {exact.admissible:,} admissible, the best "
+                     f"{exact.optimum} at {exact.value:.6g} "
+                     f"{OBJECTIVES[spec.objective].unit} (--solver enumerate)")
+    res.message = "; ".join(notes)
+    return res
+
+
+def _checked_milp_bound(res: DesignResult, exact: ExhaustiveAnswer, notes: list[str]
+                        ) -> tuple[float | None, bool | None]:
+    """The MILP's own bound, and whether it is at most the exact optimum (None when either is
+    missing); a bound above it is said in ``notes``."""
+    milp = res.certificate
+    milp_bound = milp.bound if milp is not None else None
+    valid = None
+    if milp_bound is not None and exact.optimum is not None:
+        valid = bool(milp_bound <= exact.value + TIE_RELATIVE_TOLERANCE * abs(exact.value))
+        if not valid:
+            notes.append(f"the MILP's bound {milp_bound:.6g} is above the exact optimum "
+                         f"{exact.value:.6g}: the {res.spec.layout} layout is not exact on this "
+                         "catalog (its bound is not used)")
+    return milp_bound, valid
+
+
+def _reported_exact_tie(res: DesignResult, exact: ExhaustiveAnswer, value: float,
+                        notes: list[str], catalog: Catalog, assumptions: Assumptions) -> float:
+    """The MILP's pick ties with the exact optimum to the MILP's own tolerance: among such
+    ties the exact physics decides, as it does among the MILP's tied candidates. Sets the
+    reported design, its point and its ties on ``res``; returns its objective."""
+    spec, unit = res.spec, OBJECTIVES[res.spec.objective].model_units
+    if not _exact_tie(value, exact.value):
+        notes.append(f"the MILP's pick {res.design} is within its tolerance "
+                     f"({_gap(value, exact.value):.1e} relative) of the exact optimum "
+                     f"{exact.optimum}, which is reported")
+    tied = [exact.optimum, *exact.ties]
+    design = reported_among_ties(tied)
+    if design != res.design:
+        res.design = design
+        res.point = _point_of(spec, catalog, assumptions, design)
+        value = objective(spec.objective).value(res.point) * unit
+    res.ties = sorted(d for d in tied if d != design)
+    return value
 
 
 def _broken_checks(point: DesignPoint, catalog: Catalog, assumptions: Assumptions,
