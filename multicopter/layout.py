@@ -515,11 +515,25 @@ def paper_layout(n_actuators: int, table4: dict[str, int] | None = None) -> Layo
     roll_bool = table4["i2"] - table4["i1"]
     arm_regions_paper = roll_bool // arms  # 160: booleans per arm as printed
     sizes = Sizes(4, 3, 4, n_actuators, n3, arm_regions_paper)
-    fixed_d, fixed_x = _fixed_blocks(sizes)
+    size = _printed_sizes(table4)
     needed = _needed(sizes)
+    region_used, region_fits, counts = _fit_regions(size, arms)
+    product_used, product_fits = _fit_products(size, needed, sizes.n_propellers, arms)
+    used = {**needed, **region_used, **product_used}
+    fits = {**region_fits, **product_fits}
+    layout = _assemble("paper", sizes, _paper_entries(sizes, size, needed, used, fits), counts)
+    if layout.indices != {k: table4[k] for k in layout.indices}:
+        raise AssertionError("paper layout does not reproduce Table 4")  # a bug, not user input
+    return layout
+
+
+def _printed_sizes(table4: dict[str, int]) -> dict[str, int]:
+    """Each variable block's size as Table 4 prints it: its last index less the one before
+    (the first δ block starts after the 11 selection booleans, the first x block after the
+    96 x's of the fixed blocks)."""
+    order = list(TABLE4_INDEX_NAMES)
 
     def size_of(idx: str) -> int:
-        order = list(TABLE4_INDEX_NAMES)
         k = order.index(idx)
         if idx == "i1":
             return table4["i1"] - 11
@@ -527,9 +541,24 @@ def paper_layout(n_actuators: int, table4: dict[str, int] | None = None) -> Layo
             return table4["j1"] - 96
         return table4[idx] - table4[order[k - 1]]
 
-    size = {key: size_of(idx) for idx, key, *_ in _VARIABLE_BLOCKS}
-    roll_regions = min(size["roll_regions"], size["roll_z"]) // arms
-    used = dict(needed)
+    return {key: size_of(idx) for idx, key, *_ in _VARIABLE_BLOCKS}
+
+
+def _fit_regions(size: dict[str, int], arms: int
+                 ) -> tuple[dict[str, int], dict[str, str], dict[str, int]]:
+    """The region booleans and their z-sets (eqs. 60, 42–45) fitted into Table 4's sizes:
+    each approximation gets as many regions as both its booleans and its z's hold.
+
+    Returns
+    -------
+    used : dict of str to int
+        The entries used of each region and z block.
+    fits : dict of str to str
+        Why, for each block whose printed size the equations do not fill.
+    counts : dict of str to int
+        The regions of n³ and per arm of the roll and pitch distances².
+    """
+    used: dict[str, int] = {}
     fits: dict[str, str] = {}
     used["n3_regions"] = used["n3_z"] = min(size["n3_regions"], size["n3_z"])
     if size["n3_z"] != size["n3_regions"]:
@@ -537,6 +566,7 @@ def paper_layout(n_actuators: int, table4: dict[str, int] | None = None) -> Layo
             f"{size['n3_z']} z's for {size['n3_regions']} region booleans: the approximation "
             f"uses {used['n3_z']} regions; {size['n3_z'] - used['n3_z']} z's unused"
         )
+    roll_regions = min(size["roll_regions"], size["roll_z"]) // arms
     used["roll_regions"] = used["roll_z"] = roll_regions * arms
     fits["roll_z"] = fits["roll_regions"] = (
         f"{size['roll_regions']} booleans but {size['roll_z']} z's for {arms} arms: "
@@ -544,11 +574,19 @@ def paper_layout(n_actuators: int, table4: dict[str, int] | None = None) -> Layo
     )
     pitch_regions = min(size["pitch_regions"], size["pitch_z"]) // arms
     used["pitch_regions"] = used["pitch_z"] = pitch_regions * arms
-    used["frame_length"] = 0
-    fits["frame_length"] = (
-        f"{size['frame_length']} entries where eqs. 23–24 need {sizes.n_propellers}: "
+    return used, fits, {"n3": used["n3_z"], "roll": roll_regions, "pitch": pitch_regions}
+
+
+def _fit_products(size: dict[str, int], needed: dict[str, int], n_propellers: int, arms: int
+                  ) -> tuple[dict[str, int], dict[str, str]]:
+    """The frame lengths (eqs. 23–25) and the inertias (eqs. 46–57) fitted into Table 4's
+    sizes: the lengths substituted into eq. 25, one inertia column per arm set by conditional
+    equalities. Returns the entries used of each block and why."""
+    used = {"frame_length": 0}
+    fits = {"frame_length": (
+        f"{size['frame_length']} entries where eqs. 23–24 need {n_propellers}: "
         "eqs. 23–24 substituted into eq. 25, block unused"
-    )
+    )}
     for key, words in (
         ("act_roll_inertia", "[δ_p ∧ δ_m] → x = (m_p + m_m)·d²"),
         ("act_pitch_inertia", "[δ_p ∧ δ_m] → x = (m_p + m_m)·d²"),
@@ -560,6 +598,15 @@ def paper_layout(n_actuators: int, table4: dict[str, int] | None = None) -> Layo
             f"{size[key]} entries (one per arm) where the equations range over "
             f"{needed[key]} products: one column per arm, set by conditional equalities {words}"
         )
+    return used, fits
+
+
+def _paper_entries(sizes: Sizes, size: dict[str, int], needed: dict[str, int],
+                   used: dict[str, int], fits: dict[str, str]
+                   ) -> list[tuple[str, str, int, int, int, str, tuple[int, ...], str]]:
+    """The blocks in Table 4's order, as :func:`_assemble` takes them: the selections, the
+    region booleans, the fixed x blocks, then the variable x blocks at their printed sizes."""
+    fixed_d, fixed_x = _fixed_blocks(sizes)
     entries = [(k, kind, n, n, n, d, e, "") for k, kind, n, d, e in fixed_d]
     var = {key: (kind, d, e) for _, key, kind, d, e in _VARIABLE_BLOCKS}
     for key in ("n3_regions", "roll_regions", "pitch_regions"):
@@ -568,11 +615,7 @@ def paper_layout(n_actuators: int, table4: dict[str, int] | None = None) -> Layo
     entries += [(k, kind, n, n, n, d, e, "") for k, kind, n, d, e in fixed_x]
     for _, key, kind, d, e in _VARIABLE_BLOCKS[3:]:
         entries.append((key, kind, size[key], needed[key], used[key], d, e, fits.get(key, "")))
-    counts = {"n3": used["n3_z"], "roll": roll_regions, "pitch": pitch_regions}
-    layout = _assemble("paper", sizes, entries, counts)
-    if layout.indices != {k: table4[k] for k in layout.indices}:
-        raise AssertionError("paper layout does not reproduce Table 4")  # a bug, not user input
-    return layout
+    return entries
 
 
 def _check_sizes(s: Sizes) -> None:
