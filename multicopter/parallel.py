@@ -319,69 +319,100 @@ def _context() -> Any:
     return multiprocessing.get_context("fork" if "fork" in methods else "spawn")
 
 
-def _run_in_processes(run: _Run, jobs: int) -> None:
-    ctx = _context()
-    queue = collections.deque(range(len(run.problems)))
-    attempts = [0] * len(run.problems)
-    workers: list[_Worker] = []
+class _Pool:
+    """The worker processes of one :func:`_run_in_processes`: the problems still to start,
+    how often each was started, and the workers."""
 
-    def start_worker() -> _Worker:
-        parent, child = ctx.Pipe()
-        process = ctx.Process(target=_worker_main, args=(child,), daemon=True,
-                              name="multicopter-worker")
+    def __init__(self, run: _Run):
+        self.run = run
+        self.ctx = _context()
+        self.queue = collections.deque(range(len(run.problems)))
+        self.attempts = [0] * len(run.problems)
+        self.workers: list[_Worker] = []
+
+    def start_worker(self) -> _Worker:
+        """A fresh worker process, idle."""
+        parent, child = self.ctx.Pipe()
+        process = self.ctx.Process(target=_worker_main, args=(child,), daemon=True,
+                                   name="multicopter-worker")
         process.start()
         child.close()
         worker = _Worker(process, parent)
-        workers.append(worker)
+        self.workers.append(worker)
         return worker
 
-    def dispatch(worker: _Worker) -> None:
-        k = queue.popleft()
-        attempts[k] += 1
+    def dispatch(self, worker: _Worker) -> None:
+        """Send the next problem to ``worker``."""
+        k = self.queue.popleft()
+        self.attempts[k] += 1
         worker.problem, worker.since = k, time.perf_counter()
-        worker.conn.send((k, run.problems[k]))
+        worker.conn.send((k, self.run.problems[k]))
 
-    def running() -> str:
-        names = [f"{run.describe(w.problem)} ({time.perf_counter() - w.since:.0f} s)"
-                 for w in workers if w.problem is not None]
+    def busy(self) -> list[_Worker]:
+        """The workers solving a problem."""
+        return [w for w in self.workers if w.problem is not None]
+
+    def running(self) -> str:
+        """The heartbeat line: the problems under way and for how long."""
+        names = [f"{self.run.describe(w.problem)} ({time.perf_counter() - w.since:.0f} s)"
+                 for w in self.workers if w.problem is not None]
         return "solving " + ", ".join(names) if names else "waiting"
 
+    def serve(self) -> None:
+        """Wait a poll for the busy workers; take each result that came and give its worker
+        the next problem; a worker that died is buried and replaced."""
+        busy = self.busy()
+        ready = multiprocessing.connection.wait(
+            [w.conn for w in busy] + [w.process.sentinel for w in busy], timeout=_POLL_S)
+        for w in busy:
+            if (w.conn in ready or w.conn.poll()) and self.receive(w):
+                continue
+            if w.process.sentinel in ready or not w.process.is_alive():
+                self.bury(w)
+
+    def receive(self, w: _Worker) -> bool:
+        """Take ``w``'s answer; False if it died while sending (a death, handled by
+        :meth:`bury`)."""
+        try:
+            k, kind, value = w.conn.recv()
+        except (EOFError, OSError):
+            return False
+        if kind == "input":
+            raise UserInputError(value)
+        w.problem = None
+        self.run.finished(k, value)
+        if self.queue:
+            self.dispatch(w)
+        return True
+
+    def bury(self, w: _Worker) -> None:
+        """A worker that died: its problem tried again or failed, a fresh worker in its
+        place if problems are waiting."""
+        w.process.join()
+        _worker_died(self.run, w, self.attempts, self.queue)
+        self.workers.remove(w)
+        w.conn.close()
+        if self.queue:
+            self.dispatch(self.start_worker())
+
+
+def _run_in_processes(run: _Run, jobs: int) -> None:
+    """Solve the problems in ``jobs`` worker processes of this machine, each started with the
+    next problem; the run ends when no worker is busy, or past the deadline."""
+    pool = _Pool(run)
     try:
         for _ in range(jobs):
-            dispatch(start_worker())
-            if not queue:
+            pool.dispatch(pool.start_worker())
+            if not pool.queue:
                 break
-        while any(w.problem is not None for w in workers):
-            run.reporter.phase(running())
+        while pool.busy():
+            run.reporter.phase(pool.running())
             if run.past_deadline():
                 run.stop("time_limit")
                 return
-            busy = [w for w in workers if w.problem is not None]
-            ready = multiprocessing.connection.wait(
-                [w.conn for w in busy] + [w.process.sentinel for w in busy], timeout=_POLL_S)
-            for w in busy:
-                if w.conn in ready or w.conn.poll():
-                    try:
-                        k, kind, value = w.conn.recv()
-                    except (EOFError, OSError):
-                        pass  # died while sending: handled as a death below
-                    else:
-                        if kind == "input":
-                            raise UserInputError(value)
-                        w.problem = None
-                        run.finished(k, value)
-                        if queue:
-                            dispatch(w)
-                        continue
-                if w.process.sentinel in ready or not w.process.is_alive():
-                    w.process.join()
-                    _worker_died(run, w, attempts, queue)
-                    workers.remove(w)
-                    w.conn.close()
-                    if queue:
-                        dispatch(start_worker())
+            pool.serve()
     finally:
-        _stop_workers(workers)
+        _stop_workers(pool.workers)
 
 
 def _worker_died(run: _Run, worker: _Worker, attempts: list[int],
@@ -432,15 +463,9 @@ def _worker_deaths(dask_scheduler: Any, keys: list[str]) -> dict[str, tuple[int,
 
 
 def _run_on_dask(run: _Run, address: str) -> None:
-    try:
-        from distributed import Client, wait
-    except ImportError:
-        raise UserInputError("--dask needs the optional extra dask[distributed] "
-                             "(pip install 'multicopter-milp[cluster]')") from None
-    try:
-        client = Client(address, timeout=DASK_CONNECT_TIMEOUT_S)
-    except (OSError, TimeoutError, ValueError) as exc:
-        raise UserInputError(f"--dask {address}: no Dask scheduler answers there ({exc})") from None
+    """Solve the problems on the Dask cluster at ``address``: each a future, watched every
+    poll for its end and for the deaths of its workers."""
+    client, wait = _dask_client(address)
     run_id = uuid.uuid4().hex
     futures: list[Any] = []
     try:
@@ -457,31 +482,51 @@ def _run_on_dask(run: _Run, address: str) -> None:
                 wait(list(pending), timeout=_POLL_S, return_when="FIRST_COMPLETED")
             deaths = client.run_on_scheduler(_worker_deaths, keys=[f.key for f in pending])
             for future in list(pending):
-                k = index[future.key]
-                died, where = deaths.get(future.key, (0, ""))
-                if died >= ATTEMPTS:
-                    future.cancel()
+                if _dask_settled(run, future, index[future.key],
+                                 *deaths.get(future.key, (0, ""))):
                     pending.discard(future)
-                    why = f"its Dask worker died while running it, {died} times"
-                    run.reporter.say(f"{run.describe(k)}: {why}; reported as failed")
-                    run.finished(k, Failed(f"worker died: {why}", why))
-                    continue
-                if died and k not in run.results.retried:
-                    run.results.retried[k] = f"its Dask worker died; re-run on {where}"
-                    run.reporter.say(f"{run.describe(k)}: {run.results.retried[k]}")
-                if future.status == "finished":
-                    pending.discard(future)
-                    run.finished(k, future.result())
-                elif future.status == "error":
-                    pending.discard(future)
-                    exc = future.exception()
-                    if isinstance(exc, UserInputError):
-                        raise exc
-                    run.finished(k, Failed(f"{type(exc).__name__}: {exc}", str(exc)))
-                elif future.status == "cancelled":
-                    pending.discard(future)
-                    run.finished(k, Failed("cancelled on the Dask cluster", ""))
     finally:
         with contextlib.suppress(Exception):
             client.cancel(futures)
         client.close()
+
+
+def _dask_client(address: str) -> tuple[Any, Callable[..., Any]]:
+    """A client of the scheduler at ``address`` and distributed's ``wait``."""
+    try:
+        from distributed import Client, wait
+    except ImportError:
+        raise UserInputError("--dask needs the optional extra dask[distributed] "
+                             "(pip install 'multicopter-milp[cluster]')") from None
+    try:
+        client = Client(address, timeout=DASK_CONNECT_TIMEOUT_S)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise UserInputError(f"--dask {address}: no Dask scheduler answers there ({exc})") from None
+    return client, wait
+
+
+def _dask_settled(run: _Run, future: Any, k: int, died: int, where: str) -> bool:
+    """Whether problem ``k``'s future is settled, its result (or failure) then recorded: it
+    finished, raised, was cancelled, or its workers died :data:`ATTEMPTS` times (``died``; a
+    first death, re-run on ``where``, is said once)."""
+    if died >= ATTEMPTS:
+        future.cancel()
+        why = f"its Dask worker died while running it, {died} times"
+        run.reporter.say(f"{run.describe(k)}: {why}; reported as failed")
+        run.finished(k, Failed(f"worker died: {why}", why))
+        return True
+    if died and k not in run.results.retried:
+        run.results.retried[k] = f"its Dask worker died; re-run on {where}"
+        run.reporter.say(f"{run.describe(k)}: {run.results.retried[k]}")
+    if future.status == "finished":
+        run.finished(k, future.result())
+    elif future.status == "error":
+        exc = future.exception()
+        if isinstance(exc, UserInputError):
+            raise exc
+        run.finished(k, Failed(f"{type(exc).__name__}: {exc}", str(exc)))
+    elif future.status == "cancelled":
+        run.finished(k, Failed("cancelled on the Dask cluster", ""))
+    else:
+        return False
+    return True
