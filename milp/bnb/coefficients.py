@@ -34,6 +34,8 @@ to 0): a tiny coefficient is the difference of two large ones, and LP solvers fa
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import scipy.sparse as sp
 
@@ -83,83 +85,122 @@ def tighten_coefficients(
     """
     A = sp.csr_matrix(A, copy=True)
     rl, ru = row_lower.copy(), row_upper.copy()
-    one_sided = np.isfinite(rl) != np.isfinite(ru)
-    lengths = np.diff(A.indptr)
-    row_of = np.repeat(np.arange(A.shape[0]), lengths)
-    has_binary = np.bincount(row_of, binary[A.indices], A.shape[0]) > 0
-    # Rows read as Σ a x <= b: the upper side as it is, the lower side negated.
-    sign = np.where(np.isfinite(ru), 1.0, -1.0)
-    a_all = A.data * sign[row_of]
-    lo_nz, hi_nz = lower[A.indices], upper[A.indices]
-    with np.errstate(invalid="ignore"):
-        most = np.where(a_all > 0, a_all * hi_nz, a_all * lo_nz)  # each term's greatest
-    finite_rows = np.bincount(row_of, ~np.isfinite(most), A.shape[0]) == 0
-    candidates = one_sided & has_binary & finite_rows & (lengths >= 2)
-    if continuous is not None:
-        candidates &= np.bincount(row_of, continuous[A.indices], A.shape[0]) > 0
-    # The test of the loop below for each binary against its row as it stands, vectorised:
-    # only rows where some binary passes it are worked on (most big-M rows are tight).
-    total_of_row = np.bincount(row_of, np.where(np.isfinite(most), most, 0.0), A.shape[0])
-    # A row the box satisfies whatever its binaries are is redundant: its tightening would
-    # change no point of the relaxation, only make the box's bounds the columns' own.
-    candidates &= total_of_row > np.where(sign > 0, ru, -rl)
-    b_all = np.where(sign > 0, ru, -rl)[row_of]
-    rest_all = total_of_row[row_of] - most
-    with np.errstate(invalid="ignore"):
-        safety_all = feas_tol * np.maximum(1.0, np.maximum(np.abs(b_all), np.abs(rest_all)))
-        d_all = np.where(a_all > 0, np.minimum(b_all - rest_all - safety_all, a_all),
-                         np.minimum(b_all - a_all - rest_all - safety_all, -a_all))
-    passes = binary[A.indices] & (d_all >= MIN_SHARE * np.abs(a_all))
-    candidates = np.flatnonzero(candidates & (np.bincount(row_of, passes, A.shape[0]) > 0))
+    rows = _RowsAsUpper.of(A, rl, ru, lower, upper)
     tightened = 0
     relied_on = np.zeros(A.shape[1], dtype=bool)
-    for i in candidates.tolist():
+    for i in _candidate_rows(rows, binary, feas_tol, continuous).tolist():
         s, e = A.indptr[i], A.indptr[i + 1]
-        a = a_all[s:e].copy()
-        b = ru[i] if sign[i] > 0 else -rl[i]
-        terms = most[s:e].copy()
-        total = float(terms.sum())
-        changed = False
-        magnitudes = np.abs(a[a != 0])
-        biggest = float(magnitudes.max()) if magnitudes.size else 0.0
-        # The smallest coefficient a tightening may leave: no smaller, relative to the row's
-        # largest, than the row's own smallest or 1/MAX_RANGE of its largest. A coefficient
-        # left at a thousandth of the others is the difference of two large numbers (a − d,
-        # d ≈ a), and it widens the row's range (the regression catalog k07: rows of range
-        # 1.7e3 went to 3.4e6 without this floor), which LP solvers handle worst.
-        floor = biggest / max(MAX_RANGE, biggest / float(magnitudes.min())) \
-            if magnitudes.size else 0.0
-        for k in np.flatnonzero(binary[A.indices[s:e]]).tolist():
-            rest = total - terms[k]  # M₋: the greatest activity without this binary
-            safety = feas_tol * max(1.0, abs(b), abs(rest))
-            if a[k] > 0:
-                d = min(b - rest - safety, a[k])  # the row's slack at y = 0
-                if d < a[k]:  # not removed outright: keep what is left above the floor
-                    d = min(d, a[k] - floor)
-                if d < MIN_SHARE * a[k]:
-                    continue
-                a[k] -= d
-                b -= d
-                terms[k] = a[k]  # the binary's greatest term, at y = 1
-            else:
-                # y = 1 − y' puts −a_k > 0 on y' and b − a_k on the right: the slack at
-                # y' = 0 (y = 1) is d; tightening y' by it, written back on y, adds d to
-                # a_k and leaves b as it was.
-                d = min(b - a[k] - rest - safety, -a[k])
-                if d < -a[k]:
-                    d = min(d, -a[k] - floor)
-                if d < MIN_SHARE * -a[k]:
-                    continue
-                a[k] += d  # the greatest term stays 0, at y = 0
-            total = float(terms.sum())
-            changed = True
-            tightened += 1
-        if changed:
+        a, b, count = _tightened_row(rows.a[s:e].copy(), float(rows.b[i]),
+                                     rows.most[s:e].copy(), binary[A.indices[s:e]], feas_tol)
+        if count:
+            tightened += count
             relied_on[A.indices[s:e]] = True
-            A.data[s:e] = a * sign[i]
-            if sign[i] > 0:
+            A.data[s:e] = a * rows.sign[i]
+            if rows.sign[i] > 0:
                 ru[i] = b
             else:
                 rl[i] = -b
     A.eliminate_zeros()
     return A, rl, ru, tightened, np.flatnonzero(relied_on)
+
+
+@dataclass
+class _RowsAsUpper:
+    """The rows read as ``Σ a x <= b``: the upper side as it is, the lower side negated."""
+
+    A: sp.csr_matrix
+    one_sided: np.ndarray  #: per row: exactly one side finite
+    sign: np.ndarray  #: per row: +1 (the upper side read) or −1 (the lower side, negated)
+    b: np.ndarray  #: per row: the side read, as a ``<=`` side
+    row_of: np.ndarray  #: per nonzero: its row
+    a: np.ndarray  #: per nonzero: its coefficient in the ``<=`` reading
+    most: np.ndarray  #: per nonzero: its term's greatest value over the box
+
+    @classmethod
+    def of(cls, A: sp.csr_matrix, rl: np.ndarray, ru: np.ndarray, lower: np.ndarray,
+           upper: np.ndarray) -> _RowsAsUpper:
+        """The reading of the rows ``rl <= A x <= ru`` over the box ``[lower, upper]``."""
+        row_of = np.repeat(np.arange(A.shape[0]), np.diff(A.indptr))
+        sign = np.where(np.isfinite(ru), 1.0, -1.0)
+        a = A.data * sign[row_of]
+        with np.errstate(invalid="ignore"):
+            most = np.where(a > 0, a * upper[A.indices], a * lower[A.indices])
+        return cls(A, np.isfinite(rl) != np.isfinite(ru), sign, np.where(sign > 0, ru, -rl),
+                   row_of, a, most)
+
+
+def _candidate_rows(rows: _RowsAsUpper, binary: np.ndarray, feas_tol: float,
+                    continuous: np.ndarray | None) -> np.ndarray:
+    """The rows worth the loop of :func:`_tightened_row`: one-sided, finite over the box, of
+    two columns or more, not redundant, and with a binary that passes the loop's test
+    against the row as it stands (most big-M rows are tight already), vectorised."""
+    A, row_of, m = rows.A, rows.row_of, rows.A.shape[0]
+    lengths = np.diff(A.indptr)
+    finite_rows = np.bincount(row_of, ~np.isfinite(rows.most), m) == 0
+    candidates = (rows.one_sided & (np.bincount(row_of, binary[A.indices], m) > 0)
+                  & finite_rows & (lengths >= 2))
+    if continuous is not None:
+        candidates &= np.bincount(row_of, continuous[A.indices], m) > 0
+    total_of_row = np.bincount(row_of, np.where(np.isfinite(rows.most), rows.most, 0.0), m)
+    # A row the box satisfies whatever its binaries are is redundant: its tightening would
+    # change no point of the relaxation, only make the box's bounds the columns' own.
+    candidates &= total_of_row > rows.b
+    a, b_all = rows.a, rows.b[row_of]
+    rest_all = total_of_row[row_of] - rows.most
+    with np.errstate(invalid="ignore"):
+        safety_all = feas_tol * np.maximum(1.0, np.maximum(np.abs(b_all), np.abs(rest_all)))
+        d_all = np.where(a > 0, np.minimum(b_all - rest_all - safety_all, a),
+                         np.minimum(b_all - a - rest_all - safety_all, -a))
+    passes = binary[A.indices] & (d_all >= MIN_SHARE * np.abs(a))
+    return np.flatnonzero(candidates & (np.bincount(row_of, passes, m) > 0))
+
+
+def _coefficient_floor(a: np.ndarray) -> float:
+    """The smallest coefficient a tightening may leave in a row of coefficients ``a``.
+
+    No smaller, relative to the row's largest, than the row's own smallest or 1/MAX_RANGE
+    of its largest. A coefficient left at a thousandth of the others is the difference of
+    two large numbers (a − d, d ≈ a), and it widens the row's range (the regression catalog
+    k07: rows of range 1.7e3 went to 3.4e6 without this floor), which LP solvers handle
+    worst.
+    """
+    magnitudes = np.abs(a[a != 0])
+    if not magnitudes.size:
+        return 0.0
+    biggest = float(magnitudes.max())
+    return biggest / max(MAX_RANGE, biggest / float(magnitudes.min()))
+
+
+def _tightened_row(a: np.ndarray, b: float, terms: np.ndarray, is_binary: np.ndarray,
+                   feas_tol: float) -> tuple[np.ndarray, float, int]:
+    """One row ``a·x <= b`` with its binaries' coefficients tightened in turn, each against
+    the row as the ones before left it (``terms``: each term's greatest over the box).
+    Returns the new coefficients and side, and how many coefficients moved."""
+    floor = _coefficient_floor(a)
+    total = float(terms.sum())
+    count = 0
+    for k in np.flatnonzero(is_binary).tolist():
+        rest = total - terms[k]  # M₋: the greatest activity without this binary
+        safety = feas_tol * max(1.0, abs(b), abs(rest))
+        if a[k] > 0:
+            d = min(b - rest - safety, a[k])  # the row's slack at y = 0
+            if d < a[k]:  # not removed outright: keep what is left above the floor
+                d = min(d, a[k] - floor)
+            if d < MIN_SHARE * a[k]:
+                continue
+            a[k] -= d
+            b -= d
+            terms[k] = a[k]  # the binary's greatest term, at y = 1
+        else:
+            # y = 1 − y' puts −a_k > 0 on y' and b − a_k on the right: the slack at
+            # y' = 0 (y = 1) is d; tightening y' by it, written back on y, adds d to
+            # a_k and leaves b as it was.
+            d = min(b - a[k] - rest - safety, -a[k])
+            if d < -a[k]:
+                d = min(d, -a[k] - floor)
+            if d < MIN_SHARE * -a[k]:
+                continue
+            a[k] += d  # the greatest term stays 0, at y = 0
+        total = float(terms.sum())
+        count += 1
+    return a, b, count
