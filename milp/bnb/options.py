@@ -63,8 +63,8 @@ class BnbOptions:
     sub_mips : bool
         With ``heuristics``: the heuristics that search a sub-MILP with the engine itself
         (:mod:`milp.bnb.submip`): RENS at a root whose dive found no point
-        (:meth:`milp.bnb.search.Search._rens`) and RINS at the root and after new
-        incumbents (:meth:`milp.bnb.search.Search._rins`).
+        (:meth:`milp.bnb.search.Search._rens`) and RINS in the tree, every 50 nodes or
+        more after a new incumbent (:meth:`milp.bnb.search.Search._rins`).
     lattice : bool
         With ``heuristics``: at the root, equalities over integer columns with
         coefficients other than ±1 are rewritten over their integer lattice, ``x = x₀ +

@@ -42,8 +42,8 @@ PROPAGATION_BOX_FLOATS = 2**23
 RINS_NODES = 500
 #: ... and runs only when at least this share of the integer columns is fixed in it.
 RINS_MIN_FIXED = 0.5
-#: RINS runs at the root when the dive found a point, and in the tree at a node at least
-#: this many nodes after its last run when a new incumbent has been found since, ...
+#: RINS runs at a node at least this many nodes after its last run (after the root, for
+#: its first) when a new incumbent has been found since, ...
 RINS_EVERY_NODES = 50
 #: ... at most this many times in all.
 RINS_MAX_RUNS = 20
@@ -372,8 +372,14 @@ class Search:
         return proven
 
     def _rins_wanted(self, node: Node) -> bool:
-        """Whether to run RINS at this node: with an incumbent, at the root, or in the tree
-        :data:`RINS_EVERY_NODES` after its last run when the incumbent is new since.
+        """Whether to run RINS at this node: with an incumbent new since its last run, and
+        :data:`RINS_EVERY_NODES` nodes after it (after the root, for the first run).
+
+        Not at the root: a sub-MILP there costs its own root (cuts, strong branching) before
+        the search knows whether its point is needed, and a tree that closes within
+        :data:`RINS_EVERY_NODES` nodes did not need it. SCIP's RINS waits in the same way
+        (``heuristics/rins/nwaitingnodes``, 200 nodes since the incumbent was found). The
+        MIPLIB tiers with and without a root RINS are in ``benchmarks/README.md``.
 
         Not on a model with priority groups (the modeller's, or found by
         :mod:`milp.bnb.structure`: groups whose choice decides the rest): the dive decides
@@ -383,8 +389,6 @@ class Search:
             return False
         if self.brancher.one_hot and self.brancher.group_priority.max(initial=0) > 0:
             return False
-        if node.id == 0:
-            return True
         return (self._rins_runs < RINS_MAX_RUNS and self.inc_value < self._rins_for
                 and self.nodes - self._rins_at >= RINS_EVERY_NODES)
 
