@@ -499,6 +499,7 @@ class HighsBackend:
             ms.kTimeLimit: "time_limit",
         }
         self._unb_or_inf = ms.kUnboundedOrInfeasible
+        self._status_lookup: np.ndarray | None = None  # see _tableau_status
 
     def solve(
         self,
@@ -679,13 +680,26 @@ class HighsBackend:
         if status != hs.HighsStatus.kOk:
             return None
         basis = h.getBasis()
-        raw = np.array(list(basis.col_status) + list(basis.row_status))
-        status_of = np.full(raw.size, Tableau.OTHER, dtype=np.int8)
-        for highs_status, ours in ((hs.HighsBasisStatus.kLower, Tableau.AT_LOWER),
-                                   (hs.HighsBasisStatus.kUpper, Tableau.AT_UPPER),
-                                   (hs.HighsBasisStatus.kBasic, Tableau.BASIC)):
-            status_of[raw == highs_status] = ours
-        return Tableau(np.asarray(basic, dtype=np.int64), status_of, self._tableau_row)
+        # HiGHS's statuses as their integer codes (comparing the enum objects one by one
+        # cost three times as much), then ours by a lookup over the codes.
+        codes = np.concatenate([np.fromiter(map(int, basis.col_status), np.int64),
+                                np.fromiter(map(int, basis.row_status), np.int64)])
+        return Tableau(np.asarray(basic, dtype=np.int64), self._tableau_status()[codes],
+                       self._tableau_row)
+
+    def _tableau_status(self) -> np.ndarray:
+        """Our :class:`Tableau` status for each HiGHS basis status code (made once)."""
+        if self._status_lookup is None:
+            hs = self._hs
+            ours = {int(hs.HighsBasisStatus.kLower): Tableau.AT_LOWER,
+                    int(hs.HighsBasisStatus.kUpper): Tableau.AT_UPPER,
+                    int(hs.HighsBasisStatus.kBasic): Tableau.BASIC}
+            size = 1 + max(int(v) for v in hs.HighsBasisStatus.__members__.values())
+            lookup = np.full(size, Tableau.OTHER, dtype=np.int8)
+            for code, status in ours.items():
+                lookup[code] = status
+            self._status_lookup = lookup
+        return self._status_lookup
 
     def _tableau_row(self, position: int) -> np.ndarray | None:
         """Row ``position`` of the tableau over columns and row activities (see Tableau)."""

@@ -60,6 +60,26 @@ def test_tableau_rows_vanish_on_every_point_and_pick_out_their_basic_variable():
             assert alpha @ np.concatenate([x, p.data.A @ x]) == pytest.approx(0.0, abs=1e-9)
 
 
+
+def test_tableau_statuses_are_highs_own_basis_statuses():
+    import highspy
+
+    ours = {highspy.HighsBasisStatus.kLower: Tableau.AT_LOWER,
+            highspy.HighsBasisStatus.kUpper: Tableau.AT_UPPER,
+            highspy.HighsBasisStatus.kBasic: Tableau.BASIC}
+    kinds = set()
+    for seed in range(6):
+        p = build_problem(random_integer_model(seed, n=6, rows=4, mixed=True), 1e-6)
+        be = HighsBackend(p.data)
+        # Some columns at their upper bounds: a negative cost pushes them there.
+        assert be.solve(p.lower, p.upper).status == "optimal"
+        tab = be.tableau()
+        basis = be._h.getBasis()
+        want = [ours.get(s, Tableau.OTHER) for s in list(basis.col_status) + list(basis.row_status)]
+        assert tab.status.tolist() == want
+        kinds |= set(want)
+    assert {Tableau.AT_LOWER, Tableau.AT_UPPER, Tableau.BASIC} <= kinds  # each kind was seen
+
 def test_gomory_cuts_keep_every_integer_point_of_small_pure_integer_problems():
     total = 0
     for seed in range(10):
