@@ -2,7 +2,7 @@
 
 Usage::
 
-    .venv/bin/python benchmarks/rows_digest.py [--part models|rules|cuts ...] [--each]
+    .venv/bin/python benchmarks/rows_digest.py [--part models|rules|cuts|main-cuts ...] [--each]
 
 - ``models``: 13 models, every column (name, bounds, kind, description, group, priority), every
   row (label, bounds, coefficients, provenance, meta), the objective and the structures, and the
@@ -15,7 +15,10 @@ Usage::
   premade columns, tangent envelopes, forbidden combinations), each the digest of the model it
   leaves, or of the error it raises.
 - ``cuts``: every cut of the root cut loop on the 26 MIPLIB easy instances (``solve`` with a
-  node limit of 1; the rows ``add_root_cuts`` appends), from ``../shared/miplib3``.
+  node limit of 1; the rows ``add_root_cuts`` appends), from ``../shared/miplib3``, the cut
+  loops of the root's sub-MILPs (RENS) included.
+- ``main-cuts``: the same, of each instance's own cut loop only: a change to when the
+  heuristics run sub-MILPs leaves it as it was.
 
 Each part prints one SHA-256 over its cases (``--each``: one per case). Run it on two checkouts
 and compare: a refactoring that writes the same rows prints the same digests.
@@ -216,7 +219,7 @@ def rule_cases(n: int = 300):
 # -- root cuts -----------------------------------------------------------------------------------
 
 
-def root_cuts():
+def root_cuts(main_only: bool = False):
     import importlib
 
     from milp.mps import read_mps
@@ -241,7 +244,7 @@ def root_cuts():
             solve_module.solve(read_mps(folder / f"{name}.mps.gz"), node_limit=1,
                                progress_interval=None)
             h = hashlib.sha256()
-            for before, out in seen:
+            for before, out in seen[:1] if main_only else seen:
                 a = out.problem.data.A.tocsr()
                 m0 = before.A.shape[0]
                 for i in range(m0, a.shape[0]):
@@ -257,7 +260,12 @@ def root_cuts():
         solve_module.add_root_cuts = original
 
 
-PARTS = {"models": golden_models, "rules": rule_cases, "cuts": root_cuts}
+def main_cuts():
+    return root_cuts(main_only=True)
+
+
+PARTS = {"models": golden_models, "rules": rule_cases, "cuts": root_cuts,
+         "main-cuts": main_cuts}
 
 
 def main() -> int:
