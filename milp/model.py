@@ -369,6 +369,12 @@ def bulk_assembly() -> Iterator[None]:
     :mod:`milp.rowstore`, about 2 %.) Reference
     counting still frees what goes out of use; the collector is restored on exit, also
     after an error, and nested uses leave it as they found it.
+
+    On exit what the block made moves to the collector's oldest generation
+    (``gc.freeze()`` then ``gc.unfreeze()``): it is alive and long-lived, and left in the
+    youngest the first collection after the block would traverse all of it to free
+    nothing. That collection came right after a ``--time-limit`` stopped a large build,
+    between the stop and the exit (``benchmarks/README.md``).
     """
     was_enabled = gc.isenabled()
     gc.disable()
@@ -376,6 +382,8 @@ def bulk_assembly() -> Iterator[None]:
         yield
     finally:
         if was_enabled:
+            gc.freeze()
+            gc.unfreeze()
             gc.enable()
 
 

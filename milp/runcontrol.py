@@ -119,7 +119,8 @@ class Deadline:
 
 # --- signals ---------------------------------------------------------------------------------
 
-_state = {"active": False, "stopping": False, "shield": 0, "held": None}
+_state: dict = {"active": False, "stopping": False, "shield": 0, "held": None,
+                "deadline": None, "grace": 0.0}
 _NAMES = {signal.SIGINT: "Ctrl-C (SIGINT)", signal.SIGTERM: "SIGTERM",
           signal.SIGALRM: "the time limit"}
 
@@ -146,19 +147,43 @@ def stop_on_signals(deadline: Deadline | None = None,
         yield
         return
     previous = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGALRM)}
-    _state.update(active=True, stopping=False, shield=0, held=None)
+    with_deadline = deadline if deadline is not None and deadline.at is not None else None
+    _state.update(active=True, stopping=False, shield=0, held=None, deadline=with_deadline,
+                  grace=grace_s)
     for s in previous:
         signal.signal(s, _handler)
-    left = None if deadline is None else deadline.remaining()
-    if left is not None:
-        signal.setitimer(signal.ITIMER_REAL, left + grace_s)
+    if with_deadline is not None:
+        _arm(with_deadline.remaining() + grace_s)
     try:
         yield
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
         for s, h in previous.items():
             signal.signal(s, h)
-        _state.update(active=False, stopping=False, shield=0, held=None)
+        _state.update(active=False, stopping=False, shield=0, held=None, deadline=None,
+                      grace=0.0)
+
+
+def _arm(seconds: float) -> None:
+    """The deadline's alarm in ``seconds`` (at least a millisecond: 0 would disarm it)."""
+    signal.setitimer(signal.ITIMER_REAL, max(seconds, 1e-3))
+
+
+@contextlib.contextmanager
+def no_grace() -> Iterator[None]:
+    """Within the block nothing stops by itself at the deadline (a model being built, not
+    solved): the deadline's alarm comes at the deadline itself, not :data:`DEADLINE_GRACE_S`
+    after it, which is the time a solve gets to stop on its own with its incumbent. After
+    the block the grace is back. Outside :func:`stop_on_signals` with a deadline (or outside
+    the main thread) it does nothing."""
+    deadline = _state["deadline"]
+    if (deadline is None or not _state["active"]
+            or threading.current_thread() is not threading.main_thread()):
+        yield
+        return
+    _arm(deadline.remaining())
+    yield  # a Stopped raised in the block goes on up: stop_on_signals disarms the alarm
+    _arm(deadline.remaining() + _state["grace"])
 
 
 @contextlib.contextmanager
@@ -186,7 +211,7 @@ def reset_in_child() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.signal(signal.SIGALRM, signal.SIG_DFL)
-    _state.update(active=False, stopping=False, shield=0, held=None)
+    _state.update(active=False, stopping=False, shield=0, held=None, deadline=None, grace=0.0)
 
 
 # --- progress --------------------------------------------------------------------------------

@@ -14,7 +14,7 @@ import pytest
 
 from milp import atomic, runcontrol
 from milp.atomic import FileGroup, OutputError, atomic_output, save_figure, write_text
-from milp.runcontrol import Deadline, Reporter, Stopped, shielded, stop_on_signals
+from milp.runcontrol import Deadline, Reporter, Stopped, no_grace, shielded, stop_on_signals
 
 
 def _leftovers(folder):
@@ -207,3 +207,21 @@ def test_a_png_on_a_full_disk_is_an_output_error(tmp_path):
     link.symlink_to("/dev/full")
     with pytest.raises(OutputError, match="full.png: cannot write: No space left on device"):
         save_figure(fig, link)
+
+
+def test_a_block_without_grace_is_stopped_at_the_deadline_itself():
+    deadline = Deadline(0.3)
+    with stop_on_signals(deadline, grace_s=5.0):
+        assert signal.getitimer(signal.ITIMER_REAL)[0] > 5.0  # the grace: a solve stops first
+        with no_grace():
+            assert signal.getitimer(signal.ITIMER_REAL)[0] <= deadline.remaining() + 1e-3
+        assert signal.getitimer(signal.ITIMER_REAL)[0] > 5.0  # the grace is back after it
+        start = time.perf_counter()
+        with pytest.raises(Stopped) as caught, no_grace():
+            while True:
+                sum(range(1000))
+    assert caught.value.reason == "time_limit"
+    assert time.perf_counter() - start < 1.0  # at 0.3 s, not 5 s later
+    assert signal.getitimer(signal.ITIMER_REAL)[0] == 0.0
+    with no_grace():  # outside stop_on_signals: nothing armed
+        assert signal.getitimer(signal.ITIMER_REAL)[0] == 0.0

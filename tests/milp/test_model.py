@@ -115,3 +115,30 @@ def test_set_column_bounds_changes_all_or_nothing():
     assert (m.bounds(x), m.bounds(y)) == ((1.0, 2.0), (0.0, 1.0))
     assert m.kinds([x, "y", 2]) == [Kind.CONTINUOUS, Kind.INTEGER, Kind.BINARY]
     assert m.matrix().col_lower.tolist() == [1.0, 0.0, 0.0]  # the cached arrays are redone
+
+
+def test_bulk_assembly_pauses_the_collector_and_leaves_what_it_made_to_the_oldest_generation():
+    import gc
+
+    from milp.model import bulk_assembly
+
+    assert gc.isenabled()
+    gc.collect()
+    with bulk_assembly():
+        assert not gc.isenabled()
+        with bulk_assembly():  # nested: leaves it as it found it
+            pass
+        assert not gc.isenabled()
+        made = [[k] for k in range(50_000)]  # tracked containers, all alive
+        assert gc.get_count()[0] >= 50_000
+    assert gc.isenabled()
+    # Not in the youngest generation: the next collection there does not traverse them.
+    assert gc.get_count()[0] < 1_000
+    assert len(gc.get_objects(generation=0)) < 1_000
+    assert any(o is made for o in gc.get_objects(generation=2))
+    try:
+        with bulk_assembly():
+            raise ValueError("a failed build")
+    except ValueError:
+        pass
+    assert gc.isenabled()
