@@ -468,12 +468,12 @@ def _filter_levels(
     survivors = list(elements)
     position = {e: k for k, e in enumerate(elements)}
     levels: list[list[str]] = []
-    previous: list[frozenset[Element]] = [frozenset(survivors)]
+    previous: list[frozenset[Element]] | None = None  # the groups kept a level up
     for level, key in enumerate(keys):
         groups: dict[str, list[Element]] = {}
         for e in survivors:
             groups.setdefault(key(e), []).append(e)
-        kept_groups = _filter_groups(groups, set(survivors), previous if level else None,
+        kept_groups = _filter_groups(groups, set(survivors), previous,
                                      infeasible_with, largest_first)
         previous = [frozenset(groups[g]) for g in kept_groups]
         survivors = [e for g in kept_groups for e in groups[g]]

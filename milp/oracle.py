@@ -115,7 +115,7 @@ def solve(
     mf = model.matrix()
     c, c0, _ = mf.minimization()
     res = _scipy_milp(mf, c, time_limit, rel_gap)
-    nodes = _scipy_nodes(res)
+    nodes = _node_count(res)
     status = _SCIPY_STATUS.get(res.status, "error")
     message = str(res.message)
     x = None if res.x is None else np.asarray(res.x, dtype=float)
@@ -125,7 +125,7 @@ def solve(
         # An unbounded relaxation says "unbounded or infeasible" only; a
         # feasible point settles it (for rational data, Meyer 1974).
         feas = _scipy_milp(mf, np.zeros(mf.n), _time_left(time_limit, start), rel_gap)
-        nodes += _scipy_nodes(feas)
+        nodes += _node_count(feas)
         point = np.asarray(feas.x, dtype=float) if feas.status == _OPTIMAL else None
         status, x, message = _settled_by_feasibility(
             _SCIPY_STATUS.get(feas.status, "error"), point, x, message)
@@ -160,8 +160,8 @@ def _scipy_milp(mf: MatrixForm, cost: np.ndarray, limit: float | None, rel_gap: 
         )
 
 
-def _scipy_nodes(res: Any) -> int:
-    """The nodes of a ``scipy.optimize.milp`` answer (0 when it has no count)."""
+def _node_count(res: Any) -> int:
+    """The nodes of a ``scipy.optimize.milp`` answer or a HiGHS info (0 when it has no count)."""
     return int(getattr(res, "mip_node_count", 0) or 0)
 
 
@@ -271,7 +271,7 @@ def solve_highspy(model: Model, *, time_limit: float | None = None) -> SolveResu
              ms.kUnbounded: "unbounded"}
     h, status_code = _highspy_run(mf, c, time_limit)
     info = h.getInfo()
-    nodes = int(getattr(info, "mip_node_count", 0) or 0)
+    nodes = _node_count(info)
     status = names.get(status_code, "error")
     message = f"highspy: {h.modelStatusToString(status_code)}"
     has_point = int(getattr(info, "primal_solution_status", 0) or 0) == 2  # kSolutionStatusFeasible
@@ -280,7 +280,7 @@ def solve_highspy(model: Model, *, time_limit: float | None = None) -> SolveResu
     dual = float(getattr(info, "mip_dual_bound", math.nan))
     if status_code in (ms.kUnbounded, ms.kUnboundedOrInfeasible):
         feas, feas_status = _highspy_run(mf, np.zeros(mf.n), _time_left(time_limit, start))
-        nodes += int(getattr(feas.getInfo(), "mip_node_count", 0) or 0)
+        nodes += _node_count(feas.getInfo())
         point = (np.asarray(feas.getSolution().col_value, dtype=float)
                  if feas_status == ms.kOptimal else None)
         status, x, message = _settled_by_feasibility(

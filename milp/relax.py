@@ -499,7 +499,8 @@ class HighsBackend:
             ms.kTimeLimit: "time_limit",
         }
         self._unb_or_inf = ms.kUnboundedOrInfeasible
-        self._status_lookup: np.ndarray | None = None  # see _tableau_status
+        # Our Tableau status for each HiGHS basis status code (see tableau).
+        self._tableau_status = _tableau_status_lookup(highspy)
 
     def solve(
         self,
@@ -516,9 +517,7 @@ class HighsBackend:
         the box leaves it worth keeping."""
         cold = not presolve or strict
         self._set_cold_options(cold, strict)
-        if cold:
-            warm = None
-        warm = self._unless_stale(warm, lower, upper)
+        warm = None if cold else self._unless_stale(warm, lower, upper)
         self._send_bounds(lower, upper)
         want_cost = self._send_cost(cost)
         if warm is not None and warm is not self._current_warm:
@@ -684,22 +683,8 @@ class HighsBackend:
         # cost three times as much), then ours by a lookup over the codes.
         codes = np.concatenate([np.fromiter(map(int, basis.col_status), np.int64),
                                 np.fromiter(map(int, basis.row_status), np.int64)])
-        return Tableau(np.asarray(basic, dtype=np.int64), self._tableau_status()[codes],
+        return Tableau(np.asarray(basic, dtype=np.int64), self._tableau_status[codes],
                        self._tableau_row)
-
-    def _tableau_status(self) -> np.ndarray:
-        """Our :class:`Tableau` status for each HiGHS basis status code (made once)."""
-        if self._status_lookup is None:
-            hs = self._hs
-            ours = {int(hs.HighsBasisStatus.kLower): Tableau.AT_LOWER,
-                    int(hs.HighsBasisStatus.kUpper): Tableau.AT_UPPER,
-                    int(hs.HighsBasisStatus.kBasic): Tableau.BASIC}
-            size = 1 + max(int(v) for v in hs.HighsBasisStatus.__members__.values())
-            lookup = np.full(size, Tableau.OTHER, dtype=np.int8)
-            for code, status in ours.items():
-                lookup[code] = status
-            self._status_lookup = lookup
-        return self._status_lookup
 
     def _tableau_row(self, position: int) -> np.ndarray | None:
         """Row ``position`` of the tableau over columns and row activities (see Tableau)."""
@@ -784,6 +769,17 @@ class Tableau:
     basic: np.ndarray
     status: np.ndarray
     row: Callable[[int], np.ndarray | None]
+
+
+def _tableau_status_lookup(highspy: Any) -> np.ndarray:
+    """Our :class:`Tableau` status for each HiGHS basis status code (an array indexed by it)."""
+    status = highspy.HighsBasisStatus
+    lookup = np.full(1 + max(int(v) for v in status.__members__.values()), Tableau.OTHER,
+                     dtype=np.int8)
+    lookup[int(status.kLower)] = Tableau.AT_LOWER
+    lookup[int(status.kUpper)] = Tableau.AT_UPPER
+    lookup[int(status.kBasic)] = Tableau.BASIC
+    return lookup
 
 
 class _HighsWarm:

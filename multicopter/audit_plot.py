@@ -162,7 +162,7 @@ def _draw_blocks(labels: _Labels, model: Any, blocks: list[Any], m: int, n: int
     """
     ax = labels.ax
     numbered: list[tuple[int, Any]] = []
-    narrow: list[Any] = []
+    narrow_names: list[str] = []
     for k, b in enumerate(blocks):
         start = model.index(b.names()[0])
         shade = "0.93" if k % 2 == 0 else "white"
@@ -176,8 +176,8 @@ def _draw_blocks(labels: _Labels, model: Any, blocks: list[Any], m: int, n: int
                            va="bottom") for lift in (0.008, 0.045)):
             numbered.append((number, b))
         else:
-            narrow.append(b)
-    return numbered, [b.symbol for b in blocks if b in narrow]
+            narrow_names.append(b.symbol)
+    return numbered, narrow_names
 
 
 def _draw_equation_runs(labels: _Labels, runs: list[tuple[str, int, int]], m: int, n: int

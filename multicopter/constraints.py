@@ -190,20 +190,25 @@ class DesignLimits:
             if value not in (None, True):
                 raise UserInputError(f"{flag}: set (True) or not (None), got {value!r}")
 
+    def set_items(self) -> list[tuple[str, Any]]:
+        """``(field name, value)`` of each limit that is set, in field order: the one walk
+        over the limits that the labels, the words, the checks
+        (:func:`multicopter.limit_checks.limit_terms`) and the rows
+        (:mod:`multicopter.limit_rows`) share."""
+        # getattr, not asdict (which deep-copies: slow)
+        return [(f.name, v) for f in fields(self) if (v := getattr(self, f.name)) is not None]
+
     @property
     def active(self) -> list[str]:
         """The row labels of the limits that are set."""
-        # getattr, not asdict (which deep-copies: slow)
-        return [getattr(LIMIT_LABELS, f.name) for f in fields(self)
-                if getattr(self, f.name) is not None]
+        return [getattr(LIMIT_LABELS, name) for name, _ in self.set_items()]
 
     def __bool__(self) -> bool:
-        return any(getattr(self, f.name) is not None for f in fields(self))
+        return bool(self.set_items())
 
     def describe(self) -> list[str]:
         """One line per limit that is set, in the designer's words."""
-        return [words(getattr(self, name)) for name, words in _WORDS.items()
-                if getattr(self, name) is not None]
+        return [_WORDS[name](value) for name, value in self.set_items()]
 
     def to_json(self) -> dict[str, Any]:
         """The limits that are set, by field name."""

@@ -71,8 +71,7 @@ def limit_terms(design: Any, motor: Any, battery: Any,
     if not limits:
         return []
     selected = _Selected(design, motor, battery, at_full, propeller)
-    return [term(selected, getattr(limits, name)) for name, term in _TERMS.items()
-            if getattr(limits, name) is not None]
+    return [_TERMS[name](selected, value) for name, value in limits.set_items()]
 
 
 class _Selected(NamedTuple):

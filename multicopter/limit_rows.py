@@ -194,10 +194,8 @@ class _LimitRows:
             "cell_range": lambda _on: self.cell_range(),
             "propeller_speed": lambda _on: self.propeller_speed(),
         }
-        for name, write in writers.items():
-            value = getattr(self.limits, name)
-            if value is not None:
-                write(value)
+        for name, value in self.limits.set_items():
+            writers[name](value)
         return self.labels
 
     # -- helpers --

@@ -359,7 +359,7 @@ def _solve_matrix(catalog: Catalog, assumptions: Assumptions, spec: Spec, solver
     results += tie_results
     design, tied, point, value = _exact_among(
         [found, *ties], catalog, assumptions, spec)
-    certificate = _certificate(form, res, value, catalog, assumptions, spec, solver, options)
+    certificate = _certificate(form, res, value, spec)
     return DesignResult(
         spec, solver, res.status, design, res.objective, point,
         sorted(d for d in tied if d != design),
@@ -521,7 +521,7 @@ def _solve_designs(catalog: Catalog, assumptions: Assumptions, spec: Spec, solve
     tied = (built.ties_of(column) if find_ties and res.status == "optimal"
             else [built.design_of(res.x)])
     design = reported_among_ties(tied)
-    point = evaluate(catalog, assumptions, *design, spec.n_actuators, spec.payload_kg)
+    point = _point_of(spec, catalog, assumptions, design)
     exact = objective(spec.objective).value(point) * OBJECTIVES[spec.objective].model_units
     bound = safe_bound(res.bound) if math.isfinite(res.bound) else -math.inf
     certificate = Certificate.of(exact, bound, "the MILP's bound; the designs layout holds "
@@ -567,15 +567,14 @@ def _pick_is_exact(form: Formulation, res: SolveResult, catalog: Catalog,
     from .limit_checks import within_limits
 
     pick = form.design_of(res.x)
-    point = evaluate(catalog, assumptions, *pick, spec.n_actuators, spec.payload_kg)
+    point = _point_of(spec, catalog, assumptions, pick)
     exact = objective(spec.objective).value(point) * OBJECTIVES[spec.objective].model_units
     return (point.feasible and within_limits(point, catalog, assumptions, spec.limits)
             and exact <= res.objective + 1e-9 * max(1.0, abs(res.objective)))
 
 
-def _certificate(form: Formulation, res: SolveResult, exact_objective: float, catalog: Catalog,
-                 assumptions: Assumptions, spec: Spec, solver: str,
-                 options: dict[str, Any]) -> Certificate:
+def _certificate(form: Formulation, res: SolveResult, exact_objective: float,
+                 spec: Spec) -> Certificate:
     """What the MILP alone proves about the exact optimum (see the module docstring); the
     exhaustive proof is put beside it by :func:`checked_against`."""
     milp_bound = safe_bound(res.bound)
@@ -727,7 +726,7 @@ def _enumerate(catalog: Catalog, assumptions: Assumptions, spec: Spec,
         return DesignResult(spec, "enumerate", "infeasible", None, math.nan, None,
                             seconds=exact.seconds, infeasible_proven=True,
                             message=infeasible_reason(catalog, assumptions, spec, "infeasible"))
-    optimum = evaluate(catalog, assumptions, *exact.optimum, spec.n_actuators, spec.payload_kg)
+    optimum = _point_of(spec, catalog, assumptions, exact.optimum)
     # The reported objective is the scalar referee's, so that every solver's number is the same
     # computation; the arrays agree with it bit for bit (tests/multicopter/test_exhaustive.py).
     value = objective(spec.objective).value(optimum) * OBJECTIVES[spec.objective].model_units

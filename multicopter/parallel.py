@@ -355,7 +355,7 @@ class _Pool:
     def running(self) -> str:
         """The heartbeat line: the problems under way and for how long."""
         names = [f"{self.run.describe(w.problem)} ({time.perf_counter() - w.since:.0f} s)"
-                 for w in self.workers if w.problem is not None]
+                 for w in self.busy()]
         return "solving " + ", ".join(names) if names else "waiting"
 
     def serve(self) -> None:

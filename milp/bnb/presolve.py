@@ -55,7 +55,7 @@ import scipy.sparse as sp
 from ..relax import LPData
 from .coefficients import WIDENING, tighten_coefficients
 from .lattice import integer_rows, merge_congruences
-from .problem import Congruences, Problem, find_one_hot_groups
+from .problem import Congruences, Problem, one_hot_groups
 from .propagate import Propagator
 
 #: One-hot groups of at most this many members are probed (one propagation per member).
@@ -347,14 +347,8 @@ def _reduced_groups(
 ) -> tuple[list, np.ndarray]:
     """The one-hot groups of the reduced rows and each column's group (−1: none)."""
     row_names = problem.model.matrix().row_names
-    groups = find_one_hot_groups(
-        reduced.A, reduced.row_lower, reduced.row_upper, red_is_int,
-        reduced.col_lower, reduced.col_upper, [row_names[i] for i in rows],
-    )
-    group_of = np.full(reduced.A.shape[1], -1, dtype=np.int64)
-    for g_id in range(len(groups) - 1, -1, -1):  # first group wins, as in build_problem
-        group_of[groups[g_id].members] = g_id
-    return groups, group_of
+    return one_hot_groups(reduced.A, reduced.row_lower, reduced.row_upper, red_is_int,
+                          reduced.col_lower, reduced.col_upper, [row_names[i] for i in rows])
 
 
 def _probe_one_hot(

@@ -248,6 +248,19 @@ class Problem:
         )
 
 
+def one_hot_groups(
+    A: Any, row_lower: np.ndarray, row_upper: np.ndarray, is_int: np.ndarray,
+    lower: np.ndarray, upper: np.ndarray, row_names: list[str],
+) -> tuple[list[OneHotGroup], np.ndarray]:
+    """The one-hot groups of the rows (:func:`find_one_hot_groups`) and each column's group
+    (−1: none; a column in two groups belongs to the first)."""
+    groups = find_one_hot_groups(A, row_lower, row_upper, is_int, lower, upper, row_names)
+    group_of = np.full(A.shape[1], -1, dtype=np.int64)
+    for g_id in range(len(groups) - 1, -1, -1):  # first group wins
+        group_of[groups[g_id].members] = g_id
+    return groups, group_of
+
+
 def build_problem(model: Model, int_tol: float) -> Problem:
     """Arrays of ``model`` as a minimisation, with root bounds and one-hot groups."""
     mf = model.matrix()
@@ -261,12 +274,8 @@ def build_problem(model: Model, int_tol: float) -> Problem:
     upper[int_idx] = np.floor(upper[int_idx] + int_tol)
     Qs = sp.csr_matrix(Q) if Q is not None and Q.nnz else None
     data = LPData(mf.A.tocsr(), mf.row_lower, mf.row_upper, np.asarray(c, float), lower, upper, Qs)
-    groups = find_one_hot_groups(
-        mf.A, mf.row_lower, mf.row_upper, is_int, lower, upper, mf.row_names
-    )
-    group_of = np.full(mf.n, -1, dtype=np.int64)
-    for g_id in range(len(groups) - 1, -1, -1):  # first group wins
-        group_of[groups[g_id].members] = g_id
+    groups, group_of = one_hot_groups(mf.A, mf.row_lower, mf.row_upper, is_int, lower, upper,
+                                      mf.row_names)
     integral = (
         Qs is None
         and not np.any(c[~is_int] != 0.0)

@@ -188,7 +188,10 @@ class Search:
         # incumbent that closes the tree in 116 nodes (46,695 without; bell3a pays 8 % more).
         self.heur.use_propagator(self.propagator)
         priority = self.brancher.group_priority
-        if self.brancher.one_hot and priority.max(initial=0) > 0:
+        # Groups the search decides first (the modeller's, or found by structure): read by
+        # the dives here and by _rins_wanted at every node.
+        self._priority_groups = bool(self.brancher.one_hot and priority.max(initial=0) > 0)
+        if self._priority_groups:
             # The modeller's priority groups are decided first in a dive.
             order = np.argsort(-priority, kind="stable")
             self.heur.use_priority_groups([self.p.groups[g].members for g in order
@@ -364,15 +367,15 @@ class Search:
             proven = self._lattice(node, rel.x, lower, upper)
         if node.id == 0 and self.inc_x is None and self.o.sub_mips and not self.p.is_quadratic:
             self.offer(self._rens(rel.x, lower, upper), node, "rens")
-        if self._rins_wanted(node):
+        if self._rins_wanted():
             self._rins_runs += 1
             self._rins_at = self.nodes
             self._rins_for = self.inc_value
             self.offer(self._rins(rel.x, lower, upper), node, "rins")
         return proven
 
-    def _rins_wanted(self, node: Node) -> bool:
-        """Whether to run RINS at this node: with an incumbent new since its last run, and
+    def _rins_wanted(self) -> bool:
+        """Whether to run RINS at the node in hand: with an incumbent new since its last run, and
         :data:`RINS_EVERY_NODES` nodes after it (after the root, for the first run).
 
         Not at the root: a sub-MILP there costs its own root (cuts, strong branching) before
@@ -387,7 +390,7 @@ class Search:
         changed no tree, for a fifth more time."""
         if not self.o.sub_mips or self.inc_x is None or self.p.is_quadratic:
             return False
-        if self.brancher.one_hot and self.brancher.group_priority.max(initial=0) > 0:
+        if self._priority_groups:
             return False
         return (self._rins_runs < RINS_MAX_RUNS and self.inc_value < self._rins_for
                 and self.nodes - self._rins_at >= RINS_EVERY_NODES)

@@ -206,14 +206,6 @@ class Application:
     record: RuleRows
 
 
-def rows_of(tables: Sequence[Table], applications: Sequence[Application]
-            ) -> tuple[tuple[Any, ...], list[int]]:
-    """The rows of every application (the rows of each table in turn), in the form
-    :meth:`milp.model.Model.add_rule_rows` takes, and each application's row count (the
-    first table picks the writer: :meth:`Table.rows_of`)."""
-    return tables[0].rows_of(applications, then=tables[1:])
-
-
 def write(
     model: Model,
     tables: Sequence[Table],
@@ -229,7 +221,8 @@ def write(
     extra = dict(extra_meta or {})
     metas = [{**a.meta, **extra} for a in applications] if extra else [a.meta for a in
                                                                         applications]
-    rows, counts = rows_of(tables, applications)
+    # The first table picks the writer (Table.rows_of); the others' rows follow each's.
+    rows, counts = tables[0].rows_of(applications, then=tables[1:])
     at = model.add_rule_rows([tables[0].rule] * len(applications), labels, counts, provenances,
                              metas, rows)
     out = []

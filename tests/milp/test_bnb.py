@@ -875,20 +875,17 @@ def test_secant_pre_separation_gives_the_pieces_a_narrow_box_leaves():
 
 
 def test_rins_waits_for_the_tree_and_for_a_new_incumbent():
-    from types import SimpleNamespace
-
     m = random_binary_model(0)
     p, search = _rens_search(m)
     best = solve(m, progress_interval=None)
     search.inc_x, search.inc_value = best.x, p.objective(best.x)
-    root = SimpleNamespace(id=0)
-    assert not search._rins_wanted(root)  # not at the root, with an incumbent at hand
+    assert not search._rins_wanted()  # not at the root, with an incumbent at hand
     search.nodes = search_module.RINS_EVERY_NODES - 1
-    assert not search._rins_wanted(SimpleNamespace(id=search.nodes))
+    assert not search._rins_wanted()
     search.nodes = search_module.RINS_EVERY_NODES
-    assert search._rins_wanted(SimpleNamespace(id=search.nodes))
+    assert search._rins_wanted()
     search._rins_runs, search._rins_at, search._rins_for = 1, search.nodes, search.inc_value
     search.nodes += search_module.RINS_EVERY_NODES
-    assert not search._rins_wanted(SimpleNamespace(id=search.nodes))  # no new incumbent
+    assert not search._rins_wanted()  # no new incumbent
     search.inc_value -= 1.0
-    assert search._rins_wanted(SimpleNamespace(id=search.nodes))
+    assert search._rins_wanted()
