@@ -182,8 +182,11 @@ def no_grace() -> Iterator[None]:
         yield
         return
     _arm(deadline.remaining())
-    yield  # a Stopped raised in the block goes on up: stop_on_signals disarms the alarm
-    _arm(deadline.remaining() + _state["grace"])
+    try:
+        yield
+    finally:
+        if not _state["stopping"]:  # a stop goes on up: stop_on_signals disarms the alarm
+            _arm(deadline.remaining() + _state["grace"])
 
 
 @contextlib.contextmanager

@@ -23,7 +23,7 @@ from collections.abc import Callable
 from milp.lpformat import write_lp
 from milp.mps import write_mps
 from milp.npzformat import write_npz
-from milp.runcontrol import no_grace, shielded
+from milp.runcontrol import shielded
 
 from ..assumptions import Assumptions
 from ..catalog import Catalog
@@ -73,8 +73,7 @@ def formulation_from_args(args: argparse.Namespace, *, require_problem: bool,
     reporter.phase(f"building the MILP (N_a {args.actuators}, {layout} layout, {designs:,} "
                    "designs)")
     limits = resolved_limits(args, catalog, assumptions, limits)
-    with no_grace():  # a build does not stop by itself: stop it at the --time-limit itself
-        return build(catalog, assumptions, make_spec(args, args.actuators, layout, limits))
+    return build(catalog, assumptions, make_spec(args, args.actuators, layout, limits))
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from milp import rules
 from milp.model import bulk_assembly
+from milp.runcontrol import no_grace
 
 from ..assumptions import Assumptions
 from ..catalog import Catalog
@@ -82,5 +83,6 @@ def build(catalog: Catalog, assumptions: Assumptions, spec: Spec) -> Formulation
     hover = hover_table(catalog, assumptions, spec.n_actuators, spec.payload_kg,
                         time_constants=True)
     layout = layout_for(spec, catalog, assumptions, hover)
-    with bulk_assembly():
+    # A build does not stop by itself: a --time-limit stops it at the limit itself.
+    with no_grace(), bulk_assembly():
         return BUILDERS[spec.layout](catalog, assumptions, spec, layout, hover).build()

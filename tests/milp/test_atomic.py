@@ -225,3 +225,11 @@ def test_a_block_without_grace_is_stopped_at_the_deadline_itself():
     assert signal.getitimer(signal.ITIMER_REAL)[0] == 0.0
     with no_grace():  # outside stop_on_signals: nothing armed
         assert signal.getitimer(signal.ITIMER_REAL)[0] == 0.0
+
+
+def test_the_grace_comes_back_after_a_block_without_grace_that_raises():
+    with stop_on_signals(Deadline(30.0), grace_s=5.0):
+        with pytest.raises(ValueError), no_grace():
+            assert signal.getitimer(signal.ITIMER_REAL)[0] <= 30.0
+            raise ValueError("a build that fails its checks")
+        assert signal.getitimer(signal.ITIMER_REAL)[0] > 30.0
